@@ -1,49 +1,48 @@
 #include "marcher/compile.h"
 
+#include "marcher/bounds.h"
+#include "marcher/node_transform.h"
 #include "marcher/sdf_procedural.h"
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include <string>
 
 namespace marcher {
 namespace {
 
-// world = t + R * s * local, composed from the root down.
-struct Xf {
-    glm::mat3 r{1.0f};
-    glm::vec3 t{0.0f};
-    float s = 1.0f;
-};
-
-glm::mat3 rotation(glm::vec3 deg) {
-    glm::mat4 m(1.0f);
-    m = glm::rotate(m, glm::radians(deg.z), glm::vec3(0, 0, 1));
-    m = glm::rotate(m, glm::radians(deg.y), glm::vec3(0, 1, 0));
-    m = glm::rotate(m, glm::radians(deg.x), glm::vec3(1, 0, 0));
-    return glm::mat3(m);
-}
-
-Xf compose(const Xf& parent, const scene::Transform& child) {
-    Xf x;
-    const bool rotates = child.rotate_deg != glm::vec3(0.0f);
-    const glm::mat3 rc = rotates ? rotation(child.rotate_deg) : glm::mat3(1.0f);
-    x.t = parent.t + parent.s * (parent.r * child.translate);
-    x.r = parent.r * rc;
-    x.s = parent.s * child.scale;
-    return x;
+bool is_hard_union(const scene::Csg& c) {
+    return c.op == scene::CsgOp::Union && !(c.smooth && c.k > 0.0f);
 }
 
 class Emitter {
 public:
-    explicit Emitter(Program& prog, const std::string& source) : prog_(prog), source_(source) {}
+    Emitter(Program& prog, const std::string& source, bool bounds)
+        : prog_(prog), source_(source), bounds_(bounds) {}
 
-    void node(const scene::Node& n, const Xf& parent, int inherited_material, int surface) {
+    // `guardable`: n is an operand of a hard union after its first, where a Bound may skip it.
+    void node(const scene::Node& n, const Xf& parent, int inherited_material, int surface,
+              bool guardable) {
+        int guard = -1;
+        if (bounds_ && guardable && cost(n) >= kBoundWorthCost) {
+            if (const auto ball = bounding_ball(n, parent)) {
+                guard = prog_.count;
+                Instr& b = push(n);
+                b.op = Op::Bound;
+                // Slack for float rounding, so a skipped subtree's computed value would also
+                // have exceeded the union's.
+                const float slack = 1e-5f * (ball->r + glm::length(ball->c));
+                b.param = glm::vec4(ball->c, ball->r + slack);
+            }
+        }
+        emit(n, parent, inherited_material, surface);
+        if (guard >= 0) prog_.code[guard].skip = static_cast<std::int16_t>(prog_.count - guard - 1);
+    }
+
+    void emit(const scene::Node& n, const Xf& parent, int inherited_material, int surface) {
         const Xf xf = compose(parent, n.transform);
         const int material = n.material.value_or(inherited_material);
         if (const auto* csg = std::get_if<scene::Csg>(&n.shape)) {
             for (size_t i = 0; i < csg->children.size(); ++i) {
-                node(csg->children[i], xf, material, surface);
+                node(csg->children[i], xf, material, surface, i > 0 && is_hard_union(*csg));
                 if (i > 0) combinator(*csg, n, xf.s);
             }
             return;
@@ -54,6 +53,7 @@ public:
         in.xf.origin = xf.t;
         in.xf.scale = xf.s;
         in.xf.to_local = glm::transpose(xf.r) * (1.0f / xf.s);
+        in.translate_only = xf.s == 1.0f && xf.r == glm::mat3(1.0f);
         std::visit([&](const auto& shape) { leaf(in, shape); }, n.shape);
         grow(+1, n);
     }
@@ -137,6 +137,7 @@ private:
 
     Program& prog_;
     const std::string& source_;
+    bool bounds_;
     int depth_ = 0;
 };
 
@@ -171,9 +172,18 @@ Material convert(const scene::Material& m) {
     return out;
 }
 
+void code(Program& prog, const scene::Scene& scene, bool bounds) {
+    prog.count = 0, prog.stack_depth = 0;
+    Emitter emit(prog, scene.source, bounds);
+    for (size_t i = 0; i < scene.surfaces.size(); ++i) {
+        emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);
+        if (i > 0) emit.top_level_union(scene.surfaces[i]);
+    }
+}
+
 } // namespace
 
-std::unique_ptr<Program> compile(const scene::Scene& scene) {
+std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options) {
     auto prog = std::make_unique<Program>();
     if (scene.materials.size() > size_t(kMaxMaterials))
         throw CompileError(scene.source + ": materials: more than " +
@@ -204,10 +214,16 @@ std::unique_ptr<Program> compile(const scene::Scene& scene) {
     prog->spp = scene.image.spp;
     prog->seed = scene.image.seed;
 
-    Emitter emit(*prog, scene.source);
-    for (size_t i = 0; i < scene.surfaces.size(); ++i) {
-        emit.node(scene.surfaces[i], Xf{}, -1, int(i));
-        if (i > 0) emit.top_level_union(scene.surfaces[i]);
+    // Without bounds first: that is the scene's own size, and its errors are the user's. If
+    // the bounds then overflow the program, the scene is rendered without them.
+    code(*prog, scene, false);
+    if (options.clip) build_regions(scene, prog->regions);
+    if (options.bounds) {
+        try {
+            code(*prog, scene, true);
+        } catch (const CompileError&) {
+            code(*prog, scene, false);
+        }
     }
     return prog;
 }

@@ -20,10 +20,9 @@ struct Sample {
     int leaf; // instruction index of the leaf that determines d, or -1
 };
 
-// One leaf at a world-space point: into the leaf's frame, its SDF, back to world distance.
+// One leaf at a point p already in the leaf's frame: its SDF, as a world distance.
 template <Op op>
-MARCH_HD inline float eval_primitive(const Program& prog, const Instr& in, glm::vec3 world) {
-    const glm::vec3 p = in.xf.apply(world);
+MARCH_HD inline float eval_local(const Program& prog, const Instr& in, glm::vec3 p) {
     const glm::vec4 a = in.param;
     float d;
     if constexpr (op == Op::Sphere)
@@ -54,6 +53,27 @@ MARCH_HD inline float eval_primitive(const Program& prog, const Instr& in, glm::
     } else
         d = sdMandelbulb(p, a.x, int(a.y), a.z);
     return d * in.xf.scale;
+}
+
+// Into the leaf's frame. A pure translation skips the 3x3 product; for R = I, s = 1 that
+// product gives the same bits, so both paths agree exactly.
+MARCH_HD inline glm::vec3 to_leaf_frame(const Instr& in, glm::vec3 world) {
+    return in.translate_only ? world - in.xf.origin : in.xf.apply(world);
+}
+
+// One leaf at a world-space point.
+template <Op op>
+MARCH_HD inline float eval_primitive(const Program& prog, const Instr& in, glm::vec3 world) {
+    return eval_local<op>(prog, in, to_leaf_frame(in, world));
+}
+
+// A Bound's distance from p to its sphere, and whether the subtree it guards can be skipped
+// given the union's value so far (program.h): farther than max(so_far, 0) from the sphere.
+MARCH_HD inline float bound_distance(const Instr& in, glm::vec3 p) {
+    return glm::length(p - glm::vec3(in.param)) - in.param.w;
+}
+MARCH_HD inline bool bound_skips(float bound, float so_far) {
+    return bound > glm::max(so_far, 0.0f);
 }
 
 // Combines a (below) and b (top of stack). The leaf of the operand that decides the value is
@@ -110,8 +130,10 @@ MARCH_HD inline auto dispatch(Op op, F&& f) {
     case Op::SmoothIntersection:
         return f.template operator()<Op::SmoothIntersection>();
     case Op::SmoothDifference:
-    default:
         return f.template operator()<Op::SmoothDifference>();
+    case Op::Bound:
+    default:
+        return f.template operator()<Op::Bound>();
     }
 }
 
@@ -120,10 +142,17 @@ MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {
     int sp = 0;
     for (int i = 0; i < prog.count; ++i) {
         const Instr& in = prog.code[i];
+        if (in.op == Op::Bound) {
+            if (bound_skips(bound_distance(in, p), stack[sp - 1].d)) {
+                stack[sp++] = Sample{kFarAway, -1};
+                i += in.skip;
+            }
+            continue;
+        }
         dispatch(in.op, [&]<Op op>() {
             if constexpr (is_leaf(op)) {
                 stack[sp++] = Sample{eval_primitive<op>(prog, in, p), i};
-            } else {
+            } else if constexpr (is_combinator(op)) {
                 --sp;
                 stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
             }

@@ -16,13 +16,37 @@ struct PointBatch {
 
 // Lane loops of one instruction, as functions with plain arguments: lambda captures are
 // references that the compiler must assume alias the outputs, which blocks vectorisation.
+// The frame change is chosen once per instruction, outside the lane loop, so each loop stays
+// branch-free and vectorises.
 template <Op op>
 inline void leaf_lanes(const Program& prog, const Instr& in, int index, const PointBatch& pts,
                        int n, float* __restrict out, int* __restrict tag) {
-    for (int i = 0; i < n; ++i) {
-        out[i] = eval_primitive<op>(prog, in, glm::vec3(pts.x[i], pts.y[i], pts.z[i]));
-        tag[i] = index;
+    if (in.translate_only) {
+        const glm::vec3 o = in.xf.origin;
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 p(pts.x[i] - o.x, pts.y[i] - o.y, pts.z[i] - o.z);
+            out[i] = eval_local<op>(prog, in, p);
+            tag[i] = index;
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 p = in.xf.apply(glm::vec3(pts.x[i], pts.y[i], pts.z[i]));
+            out[i] = eval_local<op>(prog, in, p);
+            tag[i] = index;
+        }
     }
+}
+
+// Per-lane Bound decisions; returns how many lanes skip.
+inline int bound_lanes(const Instr& in, const PointBatch& pts, int n,
+                       const float* __restrict so_far, bool* __restrict skip) {
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+        const float b = bound_distance(in, glm::vec3(pts.x[i], pts.y[i], pts.z[i]));
+        skip[i] = bound_skips(b, so_far[i]);
+        count += skip[i];
+    }
+    return count;
 }
 
 template <Op op>
@@ -36,6 +60,10 @@ inline void combine_lanes(float k, int n, float* __restrict ad, int* __restrict 
 }
 
 // d[i], leaf[i] = evaluate(prog, point i) for i < n <= kBatch.
+//
+// A Bound skips its subtree when every lane may skip it. When only some may, the subtree is
+// evaluated for all and those lanes' results are replaced by the skip value afterwards, so
+// each lane still gets exactly what evaluate() gives its point.
 inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, float* d, int* leaf) {
     if (prog.count == 0) {
         for (int i = 0; i < n; ++i) d[i] = kFarAway, leaf[i] = -1;
@@ -43,9 +71,28 @@ inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, fl
     }
     alignas(64) float sd[kMaxStack][kBatch];
     alignas(64) int sl[kMaxStack][kBatch];
+    struct Pending { // a partly skipped subtree: its last instruction and the lanes that skip
+        int last;
+        bool skip[kBatch];
+    };
+    Pending pending[kMaxStack];
+    int np = 0;
     int sp = 0;
     for (int c = 0; c < prog.count; ++c) {
         const Instr& in = prog.code[c];
+        if (in.op == Op::Bound) {
+            Pending& pd = pending[np];
+            const int skipping = bound_lanes(in, pts, n, sd[sp - 1], pd.skip);
+            if (skipping == n) {
+                for (int i = 0; i < n; ++i) sd[sp][i] = kFarAway, sl[sp][i] = -1;
+                ++sp;
+                c += in.skip;
+            } else if (skipping > 0) {
+                pd.last = c + in.skip;
+                ++np;
+            }
+            continue;
+        }
         if (is_leaf(in.op)) {
             dispatch(in.op, [&]<Op op>() {
                 if constexpr (is_leaf(op)) leaf_lanes<op>(prog, in, c, pts, n, sd[sp], sl[sp]);
@@ -54,10 +101,13 @@ inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, fl
         } else {
             --sp;
             dispatch(in.op, [&]<Op op>() {
-                if constexpr (!is_leaf(op))
+                if constexpr (is_combinator(op))
                     combine_lanes<op>(in.param.x, n, sd[sp - 1], sl[sp - 1], sd[sp], sl[sp]);
             });
         }
+        for (; np > 0 && pending[np - 1].last == c; --np)
+            for (int i = 0; i < n; ++i)
+                if (pending[np - 1].skip[i]) sd[sp - 1][i] = kFarAway, sl[sp - 1][i] = -1;
     }
     for (int i = 0; i < n; ++i) d[i] = sd[0][i], leaf[i] = sl[0][i];
 }

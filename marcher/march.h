@@ -10,22 +10,32 @@ namespace marcher {
 // Every parameter of the march. Printed into every result file that depends on it.
 struct MarchParams {
     float eps = 1e-5f;      // hit when d < eps (this includes d < 0: stepped inside)
-    float min_step = 0.0f;  // each step advances t by max(d, min_step)
+    float min_step = 0.0f;  // each step advances t by max(omega d, min_step)
     float t_max = 100.0f;   // miss once t >= t_max
     int max_steps = 1000;   // miss once this many SDF evaluations found no hit
     float normal_h = 1e-4f; // central-difference step of the gradient
+    float omega = 1.0f;     // over-relaxation (Keinert et al. 2014); 1 is plain sphere tracing
+    bool bounds = false;    // compile bounding spheres that skip far subtrees (compile.h)
+    bool clip = false;      // march only where the ray meets the bounding regions (ray_clip.h)
 };
 
 // The default: converge onto the surface. eps 1e-5 is ~40 float ulps at t = 2 (well above
 // rounding noise) and gives depth errors <= eps / |cos theta|; no minimum step, so hits lie
-// outside the surface, not past it; t_max and max_steps bound every ray's work.
+// outside the surface, not past it; t_max and max_steps bound every ray's work. Relaxed steps
+// (omega 1.6, with the overlap fallback), bounding spheres and ray clipping change how fast a
+// ray gets there, not where it stops: a hit is still a point outside the surface with d < eps.
 MARCH_HD inline MarchParams precise_preset() {
-    return MarchParams{};
+    MarchParams p;
+    p.omega = 1.6f;
+    p.bounds = true;
+    p.clip = true;
+    return p;
 }
 
 // The paper's semantics (and its authors' code): near_zero is machine epsilon, the step is at
-// least 0.001, t_max 1000, no practical cap on steps. Since d rarely drops below machine
-// epsilon, hits come from overshooting into the surface, up to 0.001 inside it.
+// least 0.001, t_max 1000, no practical cap on steps, no relaxation and no bounds. Since d
+// rarely drops below machine epsilon, hits come from overshooting into the surface, up to
+// 0.001 inside it.
 MARCH_HD inline MarchParams paper_preset() {
     MarchParams p;
     p.eps = FLT_EPSILON;
@@ -43,16 +53,81 @@ struct Hit {
     int leaf;  // instruction index of the leaf hit, or -1
 };
 
-MARCH_HD inline Hit march(const Program& prog, const MarchParams& mp, const Ray& ray) {
+// One ray's march between SDF evaluations. march() and the CPU's batched tracer both advance
+// it with step(), so they take the same steps.
+//
+// Over-relaxation (Keinert et al. 2014, "Enhanced Sphere Tracing", section 3.1) steps omega d
+// instead of d. That is safe while the unbounding spheres of consecutive points overlap
+// (d_prev + d >= the step taken): together they cover the segment, so no surface lies on it.
+// When they do not, or the relaxed step landed inside (d < 0), the march goes back to the
+// plain step from the previous point; a hit is only accepted where no surface can have been
+// skipped. Two refinements, both measured on the canonical scenes (results/perf/): the
+// fallback lasts one step instead of the rest of the ray (otherwise nearly every ray loses
+// relaxation at its first approach), and omega is capped at 2 / (1 + s), where s is the rate
+// at which d fell over the last step: on a plane approached at that rate it is the longest
+// step whose spheres still overlap, so head-on approaches stop overshooting.
+//
+// The march starts where the ray enters the scene's bounding regions and ends where it
+// leaves them or at t_max (ray_clip.h).
+struct MarchState {
     float t = 0.0f;
+    float t_stop = 0.0f; // min(t_max, exit from the regions)
     int steps = 0;
-    while (t < mp.t_max && steps < mp.max_steps) {
-        const Sample s = evaluate(prog, ray.origin + t * ray.dir);
-        ++steps;
-        if (s.d < mp.eps) return {true, t, steps, s.leaf};
-        t += glm::max(s.d, mp.min_step);
+    float omega = 1.0f;
+    float t_prev = 0.0f, d_prev = 0.0f; // the previous point and its distance
+    bool relaxed = false;               // the last step was longer than d_prev
+
+    MarchState() = default;
+    MARCH_HD MarchState(const Program& prog, const MarchParams& mp, const Ray& ray)
+        : t_stop(mp.t_max), omega(mp.omega) {
+        if (!mp.clip) return;
+        const Interval clip = ray_interval(prog.regions, mp.eps, ray);
+        if (clip.lo > clip.hi) {
+            t_stop = 0.0f;
+        } else {
+            t_prev = t = clip.lo;
+            t_stop = glm::min(t_stop, clip.hi);
+        }
     }
-    return {false, t, steps, -1};
+
+    // Whether the ray may take an(other) SDF evaluation at t.
+    MARCH_HD bool running(const MarchParams& mp) const {
+        return t < t_stop && steps < mp.max_steps;
+    }
+
+    // Takes the distance d evaluated at t; returns true on a hit (t is then the hit).
+    MARCH_HD bool step(const MarchParams& mp, float d) {
+        ++steps;
+        if (relaxed && (d < 0.0f || d_prev + d < t - t_prev)) {
+            t = t_prev + glm::max(d_prev, mp.min_step);
+            relaxed = false;
+            return false;
+        }
+        if (d < mp.eps) return true;
+        float w = omega;
+        if (w > 1.0f && t > t_prev) {
+            // the ray's approach rate from the last two points; on a plane approached at
+            // rate s the longest step whose spheres still overlap is 2 d / (1 + s)
+            const float s = (d_prev - d) / (t - t_prev);
+            if (s > 0.0f) w = glm::min(w, 2.0f / (1.0f + s));
+        }
+        const float plain = glm::max(d, mp.min_step);
+        float len = w > 1.0f ? glm::max(w * d, mp.min_step) : plain;
+        if (t + len >= t_stop) len = plain; // a relaxed step past the end could not be checked
+        relaxed = len > plain;
+        t_prev = t, d_prev = d;
+        t += len;
+        return false;
+    }
+};
+
+MARCH_HD inline Hit march(const Program& prog, const MarchParams& mp, const Ray& ray) {
+    MarchState s(prog, mp, ray);
+    while (s.running(mp)) {
+        const Sample e = evaluate(prog, ray.origin + s.t * ray.dir);
+        if (s.step(mp, e.d)) return {true, s.t, s.steps, e.leaf};
+    }
+    return {false, s.t, s.steps, -1};
 }
 
 // The six points of the central-difference gradient: p -+ h along x, y and z.

@@ -13,6 +13,7 @@
 #include "marcher/hd.h"
 #include "marcher/material.h"
 #include "marcher/noise.h"
+#include "marcher/ray_clip.h"
 #include "marcher/similarity.h"
 
 #include <cstdint>
@@ -38,16 +39,27 @@ enum class Op : unsigned char {
     SmoothUnion,
     SmoothIntersection,
     SmoothDifference,
+    // guards the subtree of the next `skip` instructions with a bounding sphere (param: centre
+    // xyz, radius) that contains every point where the subtree's distance is <= delta, for
+    // any delta >= 0, within delta of the sphere. The subtree is an operand of a hard union
+    // after its first: where the point is farther from the sphere than the union's value so
+    // far, the subtree cannot lower it, so it is skipped (its value taken as kFarAway).
+    Bound,
 };
 
 MARCH_HD constexpr bool is_leaf(Op op) {
     return op < Op::Union;
 }
+MARCH_HD constexpr bool is_combinator(Op op) {
+    return op >= Op::Union && op < Op::Bound;
+}
 
 struct Instr {
     Op op = Op::Union;
-    std::int16_t material = -1; // leaves: index into Program::materials
-    std::int16_t surface = -1;  // leaves: index of the top-level surface it belongs to
+    bool translate_only = false; // leaves: xf is a pure translation (local = p - origin)
+    std::int16_t material = -1;  // leaves: index into Program::materials
+    std::int16_t surface = -1;   // leaves: index of the top-level surface it belongs to
+    std::int16_t skip = 0;       // Bound: length of the guarded subtree
     glm::vec4 param{0.0f};
     Similarity xf;              // leaves: world to local
     float inv_lipschitz = 1.0f; // leaves: 1 / L of the local function (procedural surfaces)
@@ -63,6 +75,7 @@ struct Program {
     int count = 0;       // instructions used
     int stack_depth = 0; // the largest evaluation stack the code needs (<= kMaxStack)
     Instr code[kMaxInstructions];
+    RayRegions regions; // where rays can meet a surface; empty without bounds (ray_clip.h)
 
     int material_count = 0;
     Material materials[kMaxMaterials];

@@ -10,8 +10,7 @@ namespace {
 // Phase 1: march every ray; fills hit, t, steps, leaf.
 void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n, Trace* out) {
     int lane_ray[kBatch];
-    float lane_t[kBatch];
-    int lane_steps[kBatch];
+    MarchState lane[kBatch] = {};
     PointBatch pts;
     float d[kBatch];
     int leaf[kBatch];
@@ -20,8 +19,9 @@ void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int 
     auto refill = [&] {
         for (; active < kBatch && next < n; ++next) {
             out[next] = Trace{};
-            if (!(0.0f < mp.t_max && 0 < mp.max_steps)) continue; // march() takes no step
-            lane_ray[active] = next, lane_t[active] = 0.0f, lane_steps[active] = 0;
+            const MarchState start(prog, mp, rays[next]);
+            if (!start.running(mp)) continue; // march() takes no step
+            lane_ray[active] = next, lane[active] = start;
             ++active;
         }
     };
@@ -29,24 +29,23 @@ void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int 
     while (active > 0) {
         for (int i = 0; i < active; ++i) {
             const Ray& r = rays[lane_ray[i]];
-            const glm::vec3 p = r.origin + lane_t[i] * r.dir;
+            const glm::vec3 p = r.origin + lane[i].t * r.dir;
             pts.x[i] = p.x, pts.y[i] = p.y, pts.z[i] = p.z;
         }
         evaluate_batch(prog, pts, active, d, leaf);
         int kept = 0;
         for (int i = 0; i < active; ++i) {
             Trace& tr = out[lane_ray[i]];
-            const int steps = lane_steps[i] + 1;
-            if (d[i] < mp.eps) {
-                tr.hit = true, tr.t = lane_t[i], tr.steps = steps, tr.leaf = leaf[i];
+            MarchState& s = lane[i];
+            if (s.step(mp, d[i])) {
+                tr.hit = true, tr.t = s.t, tr.steps = s.steps, tr.leaf = leaf[i];
                 continue;
             }
-            const float t = lane_t[i] + glm::max(d[i], mp.min_step);
-            if (t < mp.t_max && steps < mp.max_steps) {
-                lane_ray[kept] = lane_ray[i], lane_t[kept] = t, lane_steps[kept] = steps;
+            if (s.running(mp)) {
+                lane_ray[kept] = lane_ray[i], lane[kept] = s;
                 ++kept;
             } else {
-                tr.steps = steps;
+                tr.steps = s.steps;
             }
         }
         active = kept;

@@ -10,7 +10,8 @@
 
 struct MarchOptions {
     std::string preset = "precise";
-    std::optional<float> eps, min_step, t_max, normal_h;
+    std::optional<float> eps, min_step, t_max, normal_h, omega;
+    std::optional<bool> bounds, clip;
     std::optional<int> max_steps;
 
     // The preset with the given overrides applied.

@@ -41,11 +41,10 @@ nlohmann::json build_json() {
 }
 
 nlohmann::json to_json(const marcher::MarchParams& mp) {
-    return {{"eps", mp.eps},
-            {"min_step", mp.min_step},
-            {"t_max", mp.t_max},
-            {"max_steps", mp.max_steps},
-            {"normal_h", mp.normal_h}};
+    return {{"eps", mp.eps},           {"min_step", mp.min_step},
+            {"t_max", mp.t_max},       {"max_steps", mp.max_steps},
+            {"normal_h", mp.normal_h}, {"omega", mp.omega},
+            {"bounds", mp.bounds},     {"clip", mp.clip}};
 }
 
 } // namespace run_info

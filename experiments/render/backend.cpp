@@ -45,9 +45,9 @@ bool cuda_available(std::string* description) {
 
 namespace {
 
-std::unique_ptr<marcher::Program> compile(const scene::Scene& s) {
+std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req) {
     try {
-        return marcher::compile(s);
+        return marcher::compile(s, {.bounds = req.march.bounds, .clip = req.march.clip});
     } catch (const marcher::CompileError& e) {
         throw Unsupported(e.what());
     }
@@ -64,7 +64,7 @@ marcher::FrameView view_of(image::AovImage& img) {
 }
 
 Outcome render_cpu(const scene::Scene& s, const Request& req) {
-    const auto prog = compile(s);
+    const auto prog = compile(s, req);
     Outcome out;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     const marcher::FrameView v = view_of(out.image);
@@ -94,7 +94,7 @@ Outcome render_embree(const scene::Scene& s, const Request& req) {
 
 Outcome render_cuda(const scene::Scene& s, const Request& req) {
 #ifdef MARCHLAB_HAVE_CUDA
-    const auto prog = compile(s);
+    const auto prog = compile(s, req);
     Outcome out;
     out.used = Backend::Cuda;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);

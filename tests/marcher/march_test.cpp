@@ -78,6 +78,11 @@ TEST_CASE("march misses rays that leave the scene and stops at max_steps", "[mar
     const auto prog = test::compile_surfaces(kSphere);
     marcher::MarchParams mp = marcher::precise_preset();
     const marcher::Ray away{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f)};
+    const marcher::Hit clipped = marcher::march(*prog, mp, away);
+    CHECK_FALSE(clipped.hit);
+    CHECK(clipped.steps == 0); // the ray never meets the sphere's bounding region
+
+    mp.clip = false;
     const marcher::Hit miss = marcher::march(*prog, mp, away);
     CHECK_FALSE(miss.hit);
     CHECK(miss.t >= mp.t_max);

@@ -1,0 +1,114 @@
+// Ray clipping by the scene's bounding regions: before a ray is marched, the interval of t
+// in which it can meet any surface is computed in closed form, and the march runs only
+// there. A ray that misses every region takes no SDF evaluation; one that leaves the last
+// region stops at once instead of marching on to t_max.
+//
+// The regions are a small postfix program over the top-level surfaces (bounds.h builds it):
+// each leaf's bounding ball, or its own half-space (plane) or cylinder (infinite cylinder);
+// unions and intersections combine the rays' intervals as hulls (a superset, so safe);
+// a difference is bounded by its first operand. A region inflated by delta holds every
+// point where the surface's distance is <= delta, so with delta >= eps every point the march
+// could accept as a hit lies inside.
+#pragma once
+
+#include "marcher/camera.h"
+#include "marcher/hd.h"
+
+namespace marcher {
+
+enum class RegionOp : unsigned char {
+    Ball,      // a = centre xyz, radius
+    HalfSpace, // a = m xyz, rhs: m . p <= rhs
+    Cylinder,  // a = point on the axis xyz, radius; axis = unit direction
+    Union,
+    Intersection,
+};
+
+struct RegionInstr {
+    RegionOp op = RegionOp::Union;
+    glm::vec4 a{0.0f};
+    glm::vec3 axis{0.0f};
+    float inflate = 0.0f; // world distance the region already grows by (smooth blends)
+};
+
+inline constexpr int kMaxRegions = 64;
+inline constexpr int kMaxRegionStack = 16;
+
+struct RayRegions {
+    int count = 0; // 0: no clipping
+    RegionInstr code[kMaxRegions];
+};
+
+// A range of t; empty when lo > hi.
+struct Interval {
+    float lo, hi;
+};
+
+inline constexpr float kUnbounded = 1e30f;
+
+namespace detail {
+
+// |w + t u|^2 <= r^2 for t in the result (u need not be unit).
+MARCH_HD inline Interval within_radius(glm::vec3 w, glm::vec3 u, float r) {
+    const float a = glm::dot(u, u);
+    if (!(a > 1e-12f))
+        return glm::dot(w, w) <= r * r ? Interval{-kUnbounded, kUnbounded} : Interval{1.0f, 0.0f};
+    const float mid = -glm::dot(w, u) / a;
+    const glm::vec3 closest = w + mid * u; // computed directly: no cancellation of b^2 - c
+    const float disc = r * r - glm::dot(closest, closest);
+    if (disc < 0.0f) return {1.0f, 0.0f};
+    const float half = glm::sqrt(disc / a);
+    return {mid - half, mid + half};
+}
+
+MARCH_HD inline Interval region_leaf(const RegionInstr& in, float grow, const Ray& ray) {
+    const glm::vec3 a(in.a);
+    if (in.op == RegionOp::Ball) {
+        const glm::vec3 w = ray.origin - a;
+        // slack for float rounding, relative to the lengths involved
+        const float r = in.a.w + grow;
+        return within_radius(w, ray.dir, r + 1e-5f * (r + glm::length(w)));
+    }
+    if (in.op == RegionOp::Cylinder) {
+        const glm::vec3 w = ray.origin - a;
+        const glm::vec3 wp = w - glm::dot(w, in.axis) * in.axis;
+        const glm::vec3 up = ray.dir - glm::dot(ray.dir, in.axis) * in.axis;
+        const float r = in.a.w + grow;
+        return within_radius(wp, up, r + 1e-5f * (r + glm::length(wp)));
+    }
+    const float mo = glm::dot(a, ray.origin), mv = glm::dot(a, ray.dir);
+    const float gap = in.a.w + grow - mo;
+    const float room = gap + 1e-5f * (glm::abs(in.a.w) + glm::abs(mo) + grow);
+    if (glm::abs(mv) < 1e-12f)
+        return room >= 0.0f ? Interval{-kUnbounded, kUnbounded} : Interval{1.0f, 0.0f};
+    const float t = room / mv;
+    return mv > 0.0f ? Interval{-kUnbounded, t} : Interval{t, kUnbounded};
+}
+
+} // namespace detail
+
+// The interval of t >= 0 where the ray may come within eps of a surface.
+MARCH_HD inline Interval ray_interval(const RayRegions& regions, float eps, const Ray& ray) {
+    if (regions.count == 0) return {0.0f, kUnbounded};
+    Interval stack[kMaxRegionStack];
+    int sp = 0;
+    for (int i = 0; i < regions.count; ++i) {
+        const RegionInstr& in = regions.code[i];
+        if (in.op == RegionOp::Union || in.op == RegionOp::Intersection) {
+            if (sp < 2) return {0.0f, kUnbounded}; // not from build_regions: no clipping
+            const Interval b = stack[--sp], a = stack[sp - 1];
+            const bool ea = a.lo > a.hi, eb = b.lo > b.hi;
+            if (in.op == RegionOp::Union)
+                stack[sp - 1] = ea   ? b
+                                : eb ? a
+                                     : Interval{glm::min(a.lo, b.lo), glm::max(a.hi, b.hi)};
+            else
+                stack[sp - 1] = {glm::max(a.lo, b.lo), glm::min(a.hi, b.hi)};
+            continue;
+        }
+        stack[sp++] = detail::region_leaf(in, in.inflate + eps, ray);
+    }
+    return {glm::max(stack[0].lo, 0.0f), stack[0].hi};
+}
+
+} // namespace marcher
