@@ -81,6 +81,9 @@ Device probe() {
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s, compute %d.%d, %d SMs, driver %d.%d", p.name, p.major,
                   p.minor, p.multiProcessorCount, driver / 1000, (driver % 1000) / 10);
+    // cudaDeviceProp lost clockRate in CUDA 13; the attribute remains.
+    check(cudaDeviceGetAttribute(&d.clock_khz, cudaDevAttrClockRate, 0), "cudaDeviceGetAttribute");
+    d.sm_count = p.multiProcessorCount, d.cc_major = p.major, d.cc_minor = p.minor;
     d.available = true;
     d.description = buf;
     return d;

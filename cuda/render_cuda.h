@@ -22,6 +22,10 @@ public:
 struct Device {
     bool available = false;
     std::string description; // "NVIDIA H100 80GB HBM3, compute 9.0, driver 13.0", or why not
+    // For peak-throughput estimates (experiments/speedup); 0 when not available.
+    int sm_count = 0;
+    int clock_khz = 0; // peak SM clock
+    int cc_major = 0, cc_minor = 0;
 };
 
 // Whether a CUDA device can be used, and which (device 0).
