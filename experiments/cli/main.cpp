@@ -3,6 +3,7 @@
 #include "experiments/cli/figures_command.h"
 #include "experiments/cli/render_command.h"
 #include "experiments/cli/sdfcheck_command.h"
+#include "experiments/cli/speedup_command.h"
 #include "experiments/cli/validate_command.h"
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
     add_validate_command(app, inv);
     add_figures_command(app, inv);
     add_sdfcheck_command(app, inv);
+    add_speedup_command(app, inv);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,284 @@
+#include "experiments/cli/speedup_command.h"
+
+#include "experiments/cli/march_options.h"
+#include "experiments/common/run_info.h"
+#include "experiments/common/text_file.h"
+#include "experiments/render/backend.h"
+#include "experiments/speedup/gpu_device.h"
+#include "experiments/speedup/measure.h"
+#include "experiments/speedup/ncu_profile.h"
+#include "experiments/speedup/run_process.h"
+#include "experiments/speedup/speedup_table.h"
+#include "experiments/speedup/work_count.h"
+#include "marcher/compile.h"
+#include "scenes/loader.h"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <thread>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SpeedupArgs {
+    std::string scene = "scenes/spheres.json";
+    std::string out = "results/speedup";
+    std::vector<int> sizes = {256, 512, 1024};
+    std::vector<std::string> blocks = {"8x8", "16x16", "32x8", "128x1", "256x1"};
+    int spp = 8;
+    int runs = 10;
+    int cpu_runs = 3;
+    int ncu_timeout = 120;
+    bool no_ncu = false;
+    MarchOptions march;
+    bool quiet = false;
+};
+
+struct Block {
+    int x = 0, y = 0;
+};
+
+Block parse_block(const std::string& s) {
+    Block b;
+    char tail = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%c", &b.x, &b.y, &tail) != 2 || b.x < 1 || b.y < 1 ||
+        b.x > 1024 || b.y > 1024 || b.x * b.y > 1024)
+        throw CommandError("--blocks " + s + ": expected WxH with 1 to 1024 threads, e.g. 8x8");
+    return b;
+}
+
+std::string utc_now() {
+    const std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+// The `marchlab render` arguments of one GPU configuration, with every march parameter spelt
+// out so that the profiled run is the timed one.
+std::vector<std::string> render_args(const SpeedupArgs& a, const marcher::MarchParams& mp, int size,
+                                     const std::string& block, const std::string& png) {
+    const std::string n = std::to_string(size);
+    return {a.scene,
+            "--backend",
+            "cuda",
+            "--width",
+            n,
+            "--height",
+            n,
+            "--spp",
+            std::to_string(a.spp),
+            "--block",
+            block,
+            "--preset",
+            a.march.preset,
+            "--eps",
+            num(mp.eps),
+            "--min-step",
+            num(mp.min_step),
+            "--t-max",
+            num(mp.t_max),
+            "--max-steps",
+            std::to_string(mp.max_steps),
+            "--normal-h",
+            num(mp.normal_h),
+            "-q",
+            "-o",
+            png};
+}
+
+void write_outputs(const speedup::Report& rep, const std::string& out, bool quiet,
+                   std::vector<std::string>& notes) {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw CommandError(out + ": cannot create the output directory (" + ec.message() + ")");
+    const std::string csv = (fs::path(out) / "table.csv").string();
+    text_file::write_atomically(csv, to_csv(rep));
+
+    // The plot reads table.csv; it is drawn under a temporary name and renamed into place.
+    const std::string png = (fs::path(out) / "speedup.png").string();
+    const std::string tmp_png =
+        (fs::path(out) / ("speedup.tmp-" + std::to_string(::getpid()) + ".png")).string();
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const auto r = speedup::run_process({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
+    if (r.status == 0 && fs::exists(tmp_png)) {
+        fs::rename(tmp_png, png, ec);
+        if (ec) notes.push_back("speedup.png: cannot rename into place (" + ec.message() + ")");
+    } else {
+        fs::remove(tmp_png, ec);
+        notes.push_back("speedup.png not drawn: " + python + " " + MARCHLAB_SPEEDUP_PLOT +
+                        " failed (" + r.output.substr(0, 300) + ")");
+        std::fprintf(stderr, "marchlab: warning: %s\n", notes.back().c_str());
+    }
+    speedup::Report final_rep = rep;
+    final_rep.notes = notes;
+    text_file::write_atomically((fs::path(out) / "table.md").string(), to_markdown(final_rep));
+    text_file::write_atomically((fs::path(out) / "meta.json").string(),
+                                to_json(final_rep).dump(2) + "\n");
+    if (!quiet) std::printf("wrote %s/{table.md,table.csv,speedup.png,meta.json}\n", out.c_str());
+}
+
+void run_speedup(const SpeedupArgs& a, const Invocation& inv) {
+    // Every argument is checked before any work, so a bad one writes nothing.
+    std::vector<Block> blocks;
+    for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
+    if (blocks.empty()) throw CommandError("--blocks: at least one block is needed");
+    if (a.sizes.empty()) throw CommandError("--sizes: at least one size is needed");
+    if (fs::exists(a.out) && !fs::is_directory(a.out))
+        throw CommandError("--out " + a.out + ": exists and is not a directory");
+    scene::Scene base;
+    try {
+        base = scene::load_scene(a.scene);
+    } catch (const scene::SceneError& e) {
+        throw CommandError(e.what());
+    }
+    const marcher::MarchParams mp = a.march.params();
+
+    const speedup::GpuDevice gpu = speedup::probe_gpu();
+    const std::string ncu = a.no_ncu ? "" : speedup::find_on_path("ncu");
+    const int threads = int(std::thread::hardware_concurrency());
+
+    speedup::Report rep;
+    rep.command = run_info::command_line(inv.argc, inv.argv);
+    rep.build = run_info::build_json();
+    rep.commit = rep.build["commit"].get<std::string>();
+    rep.host = run_info::host_description();
+    rep.threads = threads;
+    rep.device = gpu.available ? gpu.description : "none (" + gpu.description + ")";
+    rep.date = utc_now();
+    rep.spp = a.spp;
+    rep.fp32_peak_gflops = gpu.available ? speedup::fp32_peak_gflops(gpu) : 0.0;
+    rep.parameters = {{"scene", a.scene},
+                      {"sizes", a.sizes},
+                      {"blocks", a.blocks},
+                      {"spp", a.spp},
+                      {"gpu_runs", a.runs},
+                      {"cpu_runs", a.cpu_runs},
+                      {"preset", a.march.preset},
+                      {"march", run_info::to_json(mp)},
+                      {"ncu", ncu.empty() ? nlohmann::json() : nlohmann::json(ncu)},
+                      {"ncu_timeout_s", a.ncu_timeout}};
+    if (!gpu.available)
+        rep.gpu_missing = "GPU rows missing: " + gpu.description +
+                          " (CPU rows only; run experiments/gpu/run.sh on a GPU machine)";
+    std::vector<std::string> notes;
+    if (gpu.available && ncu.empty())
+        notes.push_back(a.no_ncu ? "branch efficiency and occupancy not measured (--no-ncu)"
+                                 : "branch efficiency and occupancy not measured: ncu (Nsight "
+                                   "Compute) is not on PATH");
+    if (!gpu.available && !a.quiet) std::fprintf(stderr, "marchlab: %s\n", rep.gpu_missing.c_str());
+
+    const std::string self = fs::read_symlink("/proc/self/exe").string();
+    const std::string profile_png =
+        (fs::temp_directory_path() / ("marchlab-ncu-" + std::to_string(::getpid()) + ".png"))
+            .string();
+    for (const int size : a.sizes) {
+        scene::Scene s = base;
+        s.image.width = s.image.height = size;
+        s.image.spp = a.spp;
+        speedup::SizeResult res;
+        res.size = size;
+        std::unique_ptr<marcher::Program> prog;
+        try {
+            prog = marcher::compile(s);
+            std::int64_t steps = 0;
+            res.serial_s = speedup::time_cpu(s, mp, 1, a.cpu_runs, &steps);
+            res.parallel_s = speedup::time_cpu(s, mp, 0, a.cpu_runs);
+            res.work = speedup::count_work(*prog, mp);
+            if (res.work.march_evaluations != steps)
+                notes.push_back(std::to_string(size) + "^2: the work count's " +
+                                std::to_string(res.work.march_evaluations) +
+                                " march evaluations differ from the renderer's " +
+                                std::to_string(steps) + " steps");
+        } catch (const marcher::CompileError& e) {
+            throw CommandError(e.what());
+        } catch (const render::Unsupported& e) {
+            throw CommandError(e.what());
+        }
+        rep.flops_per_evaluation = speedup::flops_per_evaluation(*prog);
+        if (!a.quiet)
+            std::printf("%dx%d, %d spp: cpu serial %.3f s, parallel %.3f s (%d threads), %.3f "
+                        "GFLOP\n",
+                        size, size, a.spp, res.serial_s.median(), res.parallel_s.median(), threads,
+                        double(res.work.evaluations()) * double(rep.flops_per_evaluation) * 1e-9);
+        for (size_t i = 0; gpu.available && i < blocks.size(); ++i) {
+            speedup::GpuRow row;
+            row.block_x = blocks[i].x, row.block_y = blocks[i].y;
+            try {
+                row.kernel_ms = speedup::time_gpu(s, mp, row.block_x, row.block_y, a.runs);
+            } catch (const render::Unsupported& e) {
+                throw CommandError(e.what());
+            }
+            if (!ncu.empty()) {
+                row.ncu = speedup::profile_render(
+                    ncu, self, render_args(a, mp, size, a.blocks[i], profile_png), a.ncu_timeout);
+                std::error_code ec;
+                fs::remove(profile_png, ec);
+                if (!row.ncu->ok)
+                    notes.push_back(std::to_string(size) + "^2 " + a.blocks[i] +
+                                    ": ncu gave no metrics: " + row.ncu->error);
+            }
+            if (!a.quiet)
+                std::printf("%dx%d, block %s: kernel %.4f ms median [%.4f, %.4f]%s\n", size, size,
+                            a.blocks[i].c_str(), row.kernel_ms.median(), row.kernel_ms.min(),
+                            row.kernel_ms.max(), row.ncu && row.ncu->ok ? ", ncu ok" : "");
+            res.gpu.push_back(row);
+        }
+        rep.sizes.push_back(res);
+    }
+    try {
+        write_outputs(rep, a.out, a.quiet, notes);
+    } catch (const std::runtime_error& e) {
+        throw CommandError(e.what());
+    }
+}
+
+} // namespace
+
+void add_speedup_command(CLI::App& app, const Invocation& inv) {
+    auto args = std::make_shared<SpeedupArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "speedup", "Reproduce the paper's Table 1: GPU render-kernel time per resolution and "
+                   "thread block against the serial and parallel CPU marcher, branch efficiency "
+                   "and occupancy (with ncu), and the FP32 work; writes table.md, table.csv, "
+                   "speedup.png and meta.json");
+    cmd->add_option("scene", args->scene, "Scene file (the paper's timing scene by default)")
+        ->capture_default_str();
+    cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+    cmd->add_option("--sizes", args->sizes, "Square image sides in pixels")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 16384))
+        ->capture_default_str();
+    cmd->add_option("--blocks", args->blocks, "CUDA thread blocks, WxH (1 to 1024 threads)")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--spp", args->spp, "Samples per pixel")
+        ->check(CLI::Range(1, 65536))
+        ->capture_default_str();
+    cmd->add_option("--runs", args->runs,
+                    "Timed GPU renders per configuration, after one warm-up (median reported)")
+        ->check(CLI::Range(1, 10000))
+        ->capture_default_str();
+    cmd->add_option("--cpu-runs", args->cpu_runs,
+                    "Timed CPU renders per resolution and thread count (median reported)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--ncu-timeout", args->ncu_timeout, "Seconds allowed for each ncu run")
+        ->check(CLI::Range(1, 3600))
+        ->capture_default_str();
+    cmd->add_flag("--no-ncu", args->no_ncu, "Skip branch efficiency and occupancy (ncu)");
+    add_march_options(cmd, args->march);
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+    cmd->callback([args, inv] { run_speedup(*args, inv); });
+}

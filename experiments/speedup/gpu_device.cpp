@@ -1,0 +1,41 @@
+#include "experiments/speedup/gpu_device.h"
+
+#include "experiments/render/backend.h"
+
+#ifdef MARCHLAB_HAVE_CUDA
+#include "cuda/render_cuda.h"
+#endif
+
+namespace speedup {
+
+GpuDevice probe_gpu() {
+    GpuDevice g;
+#ifdef MARCHLAB_HAVE_CUDA
+    try {
+        const cuda_backend::Device d = cuda_backend::probe();
+        g.available = d.available, g.description = d.description;
+        g.sm_count = d.sm_count, g.clock_khz = d.clock_khz;
+        g.cc_major = d.cc_major, g.cc_minor = d.cc_minor;
+    } catch (const cuda_backend::CudaError& e) {
+        g.description = e.what();
+    }
+#else
+    render::cuda_available(&g.description);
+#endif
+    return g;
+}
+
+int fp32_lanes_per_sm(int major, int minor) {
+    if (major == 6) return minor == 0 ? 64 : 128;
+    if (major == 7) return 64;
+    if (major == 8) return minor == 0 ? 64 : 128;
+    if (major >= 9) return 128;
+    return 0;
+}
+
+double fp32_peak_gflops(const GpuDevice& d) {
+    return double(d.sm_count) * fp32_lanes_per_sm(d.cc_major, d.cc_minor) * 2.0 *
+           double(d.clock_khz) * 1e-6;
+}
+
+} // namespace speedup
