@@ -35,8 +35,9 @@ marchlab_test(experiments_tests
   experiments/aov_image_test.cpp
   experiments/compare_test.cpp
   experiments/render_command_test.cpp
-  experiments/sdfcheck_test.cpp)
-target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends)
+  experiments/sdfcheck_test.cpp
+  experiments/speedup_test.cpp)
+target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup)
 marchlab_test(reference_tests
   reference/interval_test.cpp
   reference/tracer_test.cpp)

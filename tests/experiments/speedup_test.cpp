@@ -1,0 +1,206 @@
+// experiments/speedup: the FP32 work count against hand counts and the renderer's own step
+// statistic, the ncu CSV reader, the FP32 peak, and `marchlab speedup` end to end (CPU rows
+// and the "GPU rows missing" note without a GPU; bad arguments refused with nothing written).
+#include "experiments/render/backend.h"
+#include "experiments/speedup/gpu_device.h"
+#include "experiments/speedup/ncu_profile.h"
+#include "experiments/speedup/timings.h"
+#include "experiments/speedup/work_count.h"
+#include "marcher/render_cpu.h"
+#include "tests/support/run_command.h"
+#include "tests/support/scene_text.h"
+#include "tests/support/temp_dir.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+const std::string kBin = MARCHLAB_BINARY;
+const std::string kScene = std::string(MARCHLAB_SOURCE_DIR) + "/scenes/spheres.json";
+
+std::string read(const std::string& path) {
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+}
+
+// A rotated sphere: the general leaf path (the 3x3 product), whatever shortcuts marcher/ takes
+// for pure translations.
+const std::string kRotatedSphere =
+    R"({"type": "sphere", "radius": 0.5, "material": "white",
+        "transform": {"translate": [0, 0, -2], "rotate": [10, 20, 30]}})";
+
+} // namespace
+
+TEST_CASE("flops per evaluation of sphere programs are the hand counts", "[speedup]") {
+    // Transform: p - origin 3, 3x3 times vector 9 mul + 6 add; |p| - r: 3 mul, 2 add, sqrt,
+    // sub; rescale 1. 3 + 15 + 7 + 1 = 26.
+    const auto one = test::compile_surfaces("[" + kRotatedSphere + "]");
+    REQUIRE(one->count == 1);
+    CHECK(speedup::flops_per_evaluation(*one) == 26);
+
+    // Two of them and the union's min.
+    const auto two = test::compile_surfaces("[" + kRotatedSphere + ", " + kRotatedSphere + "]");
+    REQUIRE(two->count == 3);
+    CHECK(speedup::flops_per_evaluation(*two) == 26 + 26 + 1);
+
+    // Per-op entries on a default (identity, general-path) instruction.
+    marcher::Instr in;
+    in.op = marcher::Op::Box; // 18 + (3 + 3 + 6 + 2 + 1 + 1) + 1
+    CHECK(speedup::flops_per_instruction(in) == 35);
+    in.op = marcher::Op::Union;
+    CHECK(speedup::flops_per_instruction(in) == 1);
+    in.op = marcher::Op::SmoothUnion;
+    CHECK(speedup::flops_per_instruction(in) == 10);
+}
+
+TEST_CASE("the work count's march evaluations equal the CPU renderer's steps", "[speedup]") {
+    scene::Scene s = scene::load_scene(kScene);
+    s.image.width = 40, s.image.height = 30, s.image.spp = 2;
+    const auto prog = marcher::compile(s);
+    const marcher::MarchParams mp = marcher::precise_preset();
+    std::vector<float> rgb(3 * 40 * 30);
+    marcher::FrameView v;
+    v.width = 40, v.height = 30, v.rgb = rgb.data();
+    const marcher::RenderStats st = marcher::render_cpu(*prog, mp, v);
+
+    const speedup::Work w = speedup::count_work(*prog, mp);
+    CAPTURE(w.march_evaluations, st.steps, w.hits);
+    CHECK(w.rays == st.rays);
+    CHECK(w.march_evaluations == st.steps);
+    // The five spheres cover a good part of the frame, not all of it.
+    CHECK(w.hits > w.rays / 10);
+    CHECK(w.hits < w.rays);
+    CHECK(w.evaluations() == w.march_evaluations + 6 * w.hits);
+}
+
+TEST_CASE("timings summarise by median, min and max", "[speedup]") {
+    speedup::Timings t;
+    CHECK(t.median() == 0.0);
+    t.samples = {3.0, 1.0, 2.0};
+    CHECK(t.median() == 2.0);
+    t.samples.push_back(10.0);
+    CHECK(t.median() == 2.5);
+    CHECK(t.min() == 1.0);
+    CHECK(t.max() == 10.0);
+}
+
+TEST_CASE("FP32 peak is SMs x lanes x 2 x clock", "[speedup]") {
+    CHECK(speedup::fp32_lanes_per_sm(8, 0) == 64);  // A100
+    CHECK(speedup::fp32_lanes_per_sm(8, 6) == 128); // RTX 30xx (the paper's 3070 Laptop)
+    CHECK(speedup::fp32_lanes_per_sm(9, 0) == 128); // H100
+    speedup::GpuDevice h100;
+    h100.sm_count = 132, h100.clock_khz = 1980000, h100.cc_major = 9, h100.cc_minor = 0;
+    CHECK_THAT(speedup::fp32_peak_gflops(h100), Catch::Matchers::WithinRel(66908.16, 1e-9));
+    speedup::GpuDevice a100;
+    a100.sm_count = 108, a100.clock_khz = 1410000, a100.cc_major = 8, a100.cc_minor = 0;
+    CHECK_THAT(speedup::fp32_peak_gflops(a100), Catch::Matchers::WithinRel(19491.84, 1e-9));
+}
+
+TEST_CASE("ncu's CSV details page gives the three metrics", "[speedup]") {
+    const std::string out =
+        "==PROF== Connected to process 123 (marchlab)\n"
+        "==PROF== Profiling \"render_kernel\": 0%....50%....100% - 3 passes\n"
+        "\"ID\",\"Process ID\",\"Process Name\",\"Host Name\",\"Kernel Name\",\"Context\","
+        "\"Stream\",\"Block Size\",\"Grid Size\",\"Device\",\"CC\",\"Section Name\",\"Metric "
+        "Name\",\"Metric Unit\",\"Metric Value\"\n"
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
+        "profiler metrics\",\"sm__maximum_warps_per_active_cycle_pct\",\"%\",\"87.50\"\n"
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
+        "profiler metrics\",\"sm__warps_active.avg.pct_of_peak_sustained_active\",\"%\","
+        "\"83.42\"\n"
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
+        "profiler metrics\",\"smsp__sass_average_branch_targets_threads_uniform.pct\",\"%\","
+        "\"99.27\"\n";
+    const speedup::NcuMetrics m = speedup::parse_ncu_csv(out);
+    CAPTURE(m.error);
+    REQUIRE(m.ok);
+    CHECK(m.branch_efficiency == Approx(99.27));
+    CHECK(m.achieved_occupancy == Approx(83.42));
+    CHECK(m.theoretical_occupancy == Approx(87.5));
+
+    const speedup::NcuMetrics none =
+        speedup::parse_ncu_csv("==ERROR== ERR_NVGPUCTRPERM - The user does not have permission\n");
+    CHECK_FALSE(none.ok);
+    CHECK_FALSE(none.error.empty());
+}
+
+TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata", "[speedup][cli]") {
+    test::TempDir dir;
+    const std::string out = dir.file("speedup");
+    const auto r = test::run_command(kBin + " speedup " + kScene +
+                                     " --sizes 32 --blocks 8x8 --spp 1 --cpu-runs 1 --runs 2 "
+                                     "--no-ncu --out " +
+                                     out);
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    for (const char* f : {"table.md", "table.csv", "speedup.png", "meta.json"})
+        CHECK(std::filesystem::is_regular_file(out + "/" + f));
+
+    const auto csv = lines(read(out + "/table.csv"));
+    REQUIRE(csv.size() >= 2);
+    CHECK(csv[0].rfind("resolution,block,spp,gpu_kernel_ms_median", 0) == 0);
+    const nlohmann::json meta = nlohmann::json::parse(read(out + "/meta.json"));
+    CHECK(meta["parameters"]["sizes"] == nlohmann::json::array({32}));
+    CHECK(meta["sizes"][0]["work"]["evaluations"].get<long long>() > 32 * 32);
+    const std::string md = read(out + "/table.md");
+    CHECK(md.find("commit:") != std::string::npos);
+    CHECK(md.find("host:") != std::string::npos);
+
+    if (render::cuda_available()) {
+        REQUIRE(csv.size() == 2);
+        CHECK(csv[1].rfind("32x32,8x8,1,", 0) == 0);
+    } else {
+        // One CPU row, its GPU columns empty, and the reason stated in every output.
+        REQUIRE(csv.size() == 2);
+        CHECK(csv[1].rfind("32x32,,1,,,,", 0) == 0);
+        CHECK(csv[1].find("GPU rows missing") != std::string::npos);
+        CHECK(md.find("GPU rows missing") != std::string::npos);
+        CHECK(meta["gpu_rows"] == false);
+        CHECK(r.output.find("GPU rows missing") != std::string::npos);
+    }
+}
+
+TEST_CASE("speedup refuses bad arguments with one message and writes nothing", "[speedup][cli]") {
+    test::TempDir dir;
+    const std::string out = dir.file("never");
+    // Each command line, and what its message must name.
+    const std::pair<std::string, std::string> cases[] = {
+        {" speedup SCENE --sizes 16 --spp 1 --blocks 0x8", "0x8"},
+        {" speedup SCENE --sizes 16 --spp 1 --blocks 2000x1", "2000x1"},
+        {" speedup SCENE --sizes 16 --spp 1 --blocks 64x32", "64x32"},
+        {" speedup SCENE --sizes 16 --spp 1 --blocks 8x8,big", "big"},
+        {" speedup /nonexistent.json --sizes 16 --spp 1", "nonexistent.json"},
+        {" speedup SCENE --sizes 0 --spp 1", "--sizes"},
+        {" speedup SCENE --sizes 16 --spp 0", "--spp"},
+        {" speedup SCENE --sizes 16 --spp 1 --preset fast", "--preset"},
+    };
+    for (const auto& [c, names] : cases) {
+        std::string cmd = c;
+        if (const auto pos = cmd.find("SCENE"); pos != std::string::npos)
+            cmd.replace(pos, 5, kScene);
+        const auto r = test::run_command(kBin + cmd + " --cpu-runs 1 --out " + out);
+        CAPTURE(cmd, r.output);
+        CHECK(r.status != 0);
+        CHECK(r.output.find(names) != std::string::npos);
+        CHECK(lines(r.output).size() <= 2); // the message (and CLI11's "Run with --help")
+        CHECK_FALSE(std::filesystem::exists(out));
+    }
+}
