@@ -22,17 +22,22 @@ target_link_libraries(marchlab_validate PUBLIC marchlab_image marchlab_scenes ma
                       nlohmann_json::nlohmann_json)
 
 add_subdirectory(sdfcheck)
+
+add_library(marchlab_regress STATIC regress/golden.cpp)
+target_include_directories(marchlab_regress PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(marchlab_regress PUBLIC marchlab_image OpenImageIO::OpenImageIO)
 add_subdirectory(speedup)
 
 add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command.cpp cli/figures_command.cpp
   cli/sdfcheck_command.cpp
   cli/speedup_command.cpp
+  cli/regress_command.cpp
   cli/march_options.cpp
   cli/progress.cpp)
 target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marchlab PRIVATE marchlab_backends marchlab_validate marchlab_sdfcheck marchlab_run_info
                       CLI11::CLI11)
-target_link_libraries(marchlab PRIVATE marchlab_speedup)
+target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_regress)
 set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(MARCHLAB_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

@@ -36,8 +36,9 @@ marchlab_test(experiments_tests
   experiments/compare_test.cpp
   experiments/render_command_test.cpp
   experiments/sdfcheck_test.cpp
-  experiments/speedup_test.cpp)
-target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup)
+  experiments/speedup_test.cpp
+  experiments/regress_test.cpp)
+target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
 marchlab_test(reference_tests
   reference/interval_test.cpp
   reference/tracer_test.cpp)
@@ -50,6 +51,11 @@ if(MARCHLAB_HAVE_CUDA)
   add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
   set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Every scene against its golden image (results/golden/, made by marchlab regress --update).
+add_test(NAME regress_golden_images
+         COMMAND marchlab regress --out ${CMAKE_CURRENT_BINARY_DIR}/regress
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The marcher's accuracy against the exact Embree reference on every canonical analytic
 # scene (issue: mask <= 0.1 %, p99 |dZ| <= 1e-4 of the extent, p99 normal error <= 0.5 deg).

@@ -1,6 +1,7 @@
 // marchlab: the command-line entry point. Each subcommand lives in its own file.
 #include "experiments/cli/command.h"
 #include "experiments/cli/figures_command.h"
+#include "experiments/cli/regress_command.h"
 #include "experiments/cli/render_command.h"
 #include "experiments/cli/sdfcheck_command.h"
 #include "experiments/cli/speedup_command.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     add_figures_command(app, inv);
     add_sdfcheck_command(app, inv);
     add_speedup_command(app, inv);
+    add_regress_command(app, inv);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,249 @@
+#include "experiments/cli/regress_command.h"
+
+#include "experiments/common/run_info.h"
+#include "experiments/common/text_file.h"
+#include "experiments/regress/golden.h"
+#include "experiments/render/backend.h"
+#include "scenes/loader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RegressArgs {
+    std::string golden = "results/golden";
+    std::string scenes = "scenes";
+    std::string out = "build/regress";
+    bool update = false;
+    int width = 160;
+    int spp = 4;
+    regress::Thresholds thresholds;
+};
+
+// Every scene file, by name; the golden set is exactly these.
+std::vector<fs::path> scene_files(const std::string& dir) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+    if (ec) throw CommandError(dir + ": cannot list the scene directory: " + ec.message());
+    if (files.empty()) throw CommandError(dir + ": no scene files (*.json)");
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+// The scene at the regression size: `width` wide, the height from the scene's aspect.
+scene::Scene load_small(const fs::path& file, const RegressArgs& a) {
+    scene::Scene s;
+    try {
+        s = scene::load_scene(file.string());
+    } catch (const scene::SceneError& e) {
+        throw CommandError(e.what());
+    }
+    const double aspect = double(s.image.height) / double(s.image.width);
+    s.image.height = std::max(1, int(a.width * aspect + 0.5));
+    s.image.width = a.width;
+    s.image.spp = a.spp;
+    return s;
+}
+
+render::Request request() {
+    render::Request req; // CPU, all threads (bit-identical for any count), precise preset
+    req.march = marcher::precise_preset();
+    req.aovs = true;
+    return req;
+}
+
+nlohmann::json parameters(const RegressArgs& a) {
+    return {{"width", a.width},
+            {"spp", a.spp},
+            {"backend", "cpu"},
+            {"preset", "precise"},
+            {"march", run_info::to_json(request().march)}};
+}
+
+std::string utc_now() {
+    const std::time_t now = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%MZ", std::gmtime(&now));
+    return buf;
+}
+
+void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::path>& files) {
+    fs::create_directories(a.golden);
+    nlohmann::json manifest = {{"command", run_info::command_line(inv.argc, inv.argv)},
+                               {"build", run_info::build_json()},
+                               {"host", run_info::host_description()},
+                               {"date", utc_now()},
+                               {"parameters", parameters(a)},
+                               {"scenes", nlohmann::json::array()}};
+    for (const auto& file : files) {
+        const scene::Scene s = load_small(file, a);
+        const render::Outcome r = render::render_scene(s, request());
+        const std::string name = file.stem().string();
+        image::write_image(r.image, (fs::path(a.golden) / (name + ".exr")).string(),
+                           {{"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
+                            {"marchlab:build", run_info::build_json().dump()},
+                            {"marchlab:parameters", parameters(a).dump()}});
+        manifest["scenes"].push_back({{"name", name},
+                                      {"file", file.filename().string()},
+                                      {"width", s.image.width},
+                                      {"height", s.image.height}});
+        std::printf("regress: %s: golden image written (%dx%d, %d spp, %.2f s)\n", name.c_str(),
+                    s.image.width, s.image.height, s.image.spp, r.seconds);
+    }
+    text_file::write_atomically((fs::path(a.golden) / "manifest.json").string(),
+                                manifest.dump(2) + "\n");
+}
+
+struct Row {
+    std::string name;
+    regress::Comparison c;
+};
+
+std::string summary_markdown(const RegressArgs& a, const Invocation& inv,
+                             const std::vector<Row>& rows, const nlohmann::json& manifest) {
+    const auto& t = a.thresholds;
+    std::ostringstream md;
+    md << "# Golden-image regression\n\n"
+       << "- command: `" << run_info::command_line(inv.argc, inv.argv) << "`\n"
+       << "- build: `" << run_info::build_json().dump() << "`\n"
+       << "- host: " << run_info::host_description() << "\n"
+       << "- golden images: " << a.golden << " (made by `" << manifest.value("command", "?")
+       << "` at commit " << manifest["build"].value("commit", "?") << ")\n"
+       << "- parameters: `" << parameters(a).dump() << "`\n"
+       << "- a pixel fails when a colour channel differs by more than " << t.color_threshold
+       << ", or |Z - Z_golden| / Z_golden > " << t.z_relative << "; an image fails when more than "
+       << t.fail_percent << " % of its pixels fail in colour or in depth\n\n"
+       << "| scene | colour fail % | max colour diff | PSNR dB | depth fail % | max rel. dZ | "
+          "verdict |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) {
+        char line[256];
+        std::snprintf(line, sizeof line, "| %s | %.3f | %.4f | %.1f | %.3f | %.2e | %s |\n",
+                      r.name.c_str(), r.c.color_fail_percent(), r.c.color_max, r.c.color_psnr,
+                      r.c.z_fail_percent(), r.c.z_max_relative,
+                      r.c.size_mismatch ? "FAIL (size)"
+                      : r.c.failed      ? "FAIL"
+                                        : "pass");
+        md << line;
+    }
+    return md.str();
+}
+
+void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::path>& files) {
+    const fs::path manifest_path = fs::path(a.golden) / "manifest.json";
+    nlohmann::json manifest;
+    try {
+        std::ifstream in(manifest_path);
+        if (!in) throw CommandError("cannot read it");
+        manifest = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+        throw CommandError(manifest_path.string() + ": no golden manifest (" + e.what() +
+                           "); run `marchlab regress --update` first");
+    }
+    if (manifest.value("parameters", nlohmann::json()) != parameters(a))
+        throw CommandError(manifest_path.string() + ": golden images were made with " +
+                           manifest.value("parameters", nlohmann::json()).dump() +
+                           ", not the requested " + parameters(a).dump());
+    fs::create_directories(a.out);
+    std::vector<Row> rows;
+    std::vector<std::string> failed;
+    for (const auto& file : files) {
+        const std::string name = file.stem().string();
+        const fs::path golden_path = fs::path(a.golden) / (name + ".exr");
+        if (!fs::exists(golden_path))
+            throw CommandError(golden_path.string() + ": no golden image for " + file.string() +
+                               "; run `marchlab regress --update` after adding a scene");
+        const image::AovImage golden = image::read_image(golden_path.string());
+        const render::Outcome r = render::render_scene(load_small(file, a), request());
+        Row row{name, regress::compare(golden, r.image, a.thresholds)};
+        if (row.c.failed) {
+            failed.push_back(name);
+            regress::write_difference(golden, r.image, a.thresholds,
+                                      (fs::path(a.out) / (name + ".diff.png")).string());
+            image::write_image(r.image, (fs::path(a.out) / (name + ".exr")).string());
+        }
+        std::printf("regress: %s: colour %.3f %% of pixels fail (max %.4f), depth %.3f %% (max "
+                    "rel %.2e): %s\n",
+                    name.c_str(), row.c.color_fail_percent(), row.c.color_max,
+                    row.c.z_fail_percent(), row.c.z_max_relative, row.c.failed ? "FAIL" : "pass");
+        rows.push_back(row);
+    }
+    nlohmann::json js = {{"command", run_info::command_line(inv.argc, inv.argv)},
+                         {"build", run_info::build_json()},
+                         {"parameters", parameters(a)},
+                         {"scenes", nlohmann::json::array()}};
+    for (const auto& r : rows)
+        js["scenes"].push_back({{"name", r.name},
+                                {"color_fail_percent", r.c.color_fail_percent()},
+                                {"color_max", r.c.color_max},
+                                {"z_fail_percent", r.c.z_fail_percent()},
+                                {"z_max_relative", r.c.z_max_relative},
+                                {"failed", r.c.failed}});
+    text_file::write_atomically((fs::path(a.out) / "summary.md").string(),
+                                summary_markdown(a, inv, rows, manifest));
+    text_file::write_atomically((fs::path(a.out) / "summary.json").string(), js.dump(2) + "\n");
+    if (!failed.empty()) {
+        std::string list;
+        for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+        throw CommandError("regression in " + list + " (difference images and summary in " + a.out +
+                           ")");
+    }
+}
+
+} // namespace
+
+void add_regress_command(CLI::App& app, const Invocation& inv) {
+    auto args = std::make_shared<RegressArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "regress", "Compare renders of every scene with the golden images (or --update them)");
+    cmd->add_option("--golden", args->golden, "Golden images and manifest")->capture_default_str();
+    cmd->add_option("--scenes", args->scenes, "Directory of scene files (*.json)")
+        ->capture_default_str();
+    cmd->add_option("--out", args->out, "Where the summary and difference images go")
+        ->capture_default_str();
+    cmd->add_flag("--update", args->update, "Rewrite the golden images instead of comparing");
+    cmd->add_option("--width", args->width, "Width of the renders (height from each scene)")
+        ->check(CLI::Range(8, 4096))
+        ->capture_default_str();
+    cmd->add_option("--spp", args->spp, "Samples per pixel")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
+    cmd->add_option("--color-threshold", args->thresholds.color_threshold,
+                    "A pixel fails when a colour channel differs by more than this")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--z-relative", args->thresholds.z_relative,
+                    "A pixel fails when its depth differs by more than this, relatively")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--fail-percent", args->thresholds.fail_percent,
+                    "An image fails when more than this % of its pixels fail")
+        ->check(CLI::Range(0.0f, 100.0f))
+        ->capture_default_str();
+    cmd->callback([args, inv] {
+        const auto files = scene_files(args->scenes);
+        try {
+            if (args->update)
+                update(*args, inv, files);
+            else
+                check(*args, inv, files);
+        } catch (const image::ImageError& e) {
+            throw CommandError(e.what());
+        } catch (const render::Unsupported& e) {
+            throw CommandError(e.what());
+        } catch (const fs::filesystem_error& e) {
+            throw CommandError(e.what());
+        }
+    });
+}
