@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The GPU half of issue 6, in one go on a machine with an NVIDIA GPU:
+#   1. nvidia-smi (which GPU and driver)                      -> OUTDIR/nvidia-smi.txt
+#   2. build with experiments/build.sh into build-gpu/        -> OUTDIR/build.log
+#   3. the CTest test cuda_gpu_agrees_with_cpu, which must PASS (a skip is a failure here)
+#                                                             -> OUTDIR/test.log
+#   4. marchlab speedup (the paper's Table 1, ncu metrics where ncu is installed)
+#                                                             -> OUTDIR/speedup/, speedup.log
+# Every step runs under `timeout`, sized so that the whole script ends within 8 minutes on one
+# GPU with a 16-core host: it keeps a deadline and gives each step at most what is left. Any
+# failure stops the script with one line saying which step and where its log is.
+#
+# Usage: experiments/gpu/run.sh OUTDIR   (MARCHLAB_BUILD=dir overrides build-gpu)
+set -euo pipefail
+
+if [[ $# -ne 1 ]]; then
+    echo "usage: $0 OUTDIR" >&2
+    exit 2
+fi
+cd "$(dirname "$0")/../.."
+mkdir -p "$1"
+out=$(cd "$1" && pwd)
+build=${MARCHLAB_BUILD:-build-gpu}
+deadline=$((SECONDS + 470)) # 8 minutes less a margin for the script itself
+
+log() { echo "[gpu/run.sh $(date +%H:%M:%S)] $*" | tee -a "$out/run.log"; }
+fail() {
+    log "FAIL: $*"
+    exit 1
+}
+# Seconds for the next step: its own cap, or what is left before the deadline if less.
+allow() {
+    local left=$((deadline - SECONDS))
+    ((left < $1)) && echo "$left" || echo "$1"
+}
+
+# The CUDA toolkit's tools (ncu, nvcc) are often installed but not on PATH.
+export PATH="$PATH:/usr/local/cuda/bin"
+: >"$out/run.log"
+log "output in $out, build in $build"
+
+# 1. The GPU and its driver.
+command -v nvidia-smi >/dev/null ||
+    fail "nvidia-smi is not on PATH: this machine has no NVIDIA driver, so there is no GPU to time"
+if ! timeout 30 nvidia-smi >"$out/nvidia-smi.txt" 2>&1; then
+    fail "nvidia-smi failed, no usable GPU: $(tail -n 1 "$out/nvidia-smi.txt")"
+fi
+timeout 30 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,memory.total \
+    --format=csv >>"$out/nvidia-smi.txt" 2>&1 || true
+log "GPU: $(timeout 30 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | head -n 1)"
+if command -v ncu >/dev/null; then log "ncu: $(command -v ncu)"; else log "ncu: not found"; fi
+
+# 2. Build (Release, with the CUDA backend).
+t=$(allow 270)
+log "building (limit ${t}s)"
+if ! timeout "$t" experiments/build.sh "$build" >"$out/build.log" 2>&1; then
+    fail "build failed or ran over ${t}s: see $out/build.log ($(tail -n 1 "$out/build.log"))"
+fi
+grep -q '^CMAKE_CUDA_COMPILER:.*nvcc' "$build/CMakeCache.txt" ||
+    fail "$build was configured without nvcc: no CUDA backend (see $out/build.log)"
+
+# 3. GPU and CPU images agree. ctest counts a skip (exit 77: no usable GPU) as success, so the
+# result line itself must say Passed.
+t=$(allow 60)
+log "testing cuda_gpu_agrees_with_cpu (limit ${t}s)"
+timeout "$t" ctest --test-dir "$build" -R '^cuda_gpu_agrees_with_cpu$' --output-on-failure \
+    --timeout "$t" >"$out/test.log" 2>&1 || true
+if ! grep -Eq 'cuda_gpu_agrees_with_cpu \.+ +Passed' "$out/test.log"; then
+    fail "cuda_gpu_agrees_with_cpu did not pass (skipped, failed or missing): see $out/test.log"
+fi
+
+# 4. The speedup table. ncu gets what is left after the CPU rows and GPU timings (about a
+# minute on a 16-core host), so the table is written even when profiling is slow.
+t=$(allow 400)
+((t >= 90)) || fail "only ${t}s left for marchlab speedup"
+log "marchlab speedup (limit ${t}s)"
+if ! timeout "$t" "$build/marchlab" speedup scenes/spheres.json --out "$out/speedup" \
+    --ncu-timeout 60 --ncu-budget $((t - 75)) >"$out/speedup.log" 2>&1; then
+    fail "marchlab speedup failed or ran over ${t}s: see $out/speedup.log"
+fi
+grep -q '"gpu_rows": true' "$out/speedup/meta.json" ||
+    fail "marchlab speedup wrote no GPU rows: see $out/speedup/table.md"
+log "done in ${SECONDS}s: $out/speedup/table.md"
