@@ -13,6 +13,7 @@
 #include "marcher/compile.h"
 #include "scenes/loader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -34,6 +35,7 @@ struct SpeedupArgs {
     int runs = 10;
     int cpu_runs = 3;
     int ncu_timeout = 120;
+    int ncu_budget = 0; // seconds for all ncu runs together; 0: no limit
     bool no_ncu = false;
     MarchOptions march;
     bool quiet = false;
@@ -59,43 +61,35 @@ std::string utc_now() {
     return buf;
 }
 
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
+// The march options as typed on this command line, whatever add_march_options defines (found
+// by adding them to a scratch App), to hand on to `marchlab render` so that the profiled run
+// marches exactly as the timed one.
+std::vector<std::string> typed_march_options(const CLI::App& cmd) {
+    CLI::App scratch;
+    MarchOptions unused;
+    add_march_options(&scratch, unused);
+    std::vector<std::string> out;
+    for (const CLI::Option* o : scratch.get_options()) {
+        const CLI::Option* typed = cmd.get_option_no_throw(o->get_name());
+        if (!typed || typed->count() == 0) continue;
+        if (typed->get_expected_max() == 0) { // a flag: no value follows it
+            out.push_back(typed->get_name());
+            continue;
+        }
+        for (const auto& v : typed->results()) out.insert(out.end(), {typed->get_name(), v});
+    }
+    return out;
 }
 
-// The `marchlab render` arguments of one GPU configuration, with every march parameter spelt
-// out so that the profiled run is the timed one.
-std::vector<std::string> render_args(const SpeedupArgs& a, const marcher::MarchParams& mp, int size,
-                                     const std::string& block, const std::string& png) {
+// The `marchlab render` arguments of one GPU configuration.
+std::vector<std::string> render_args(const SpeedupArgs& a, const std::vector<std::string>& march,
+                                     int size, const std::string& block, const std::string& png) {
     const std::string n = std::to_string(size);
-    return {a.scene,
-            "--backend",
-            "cuda",
-            "--width",
-            n,
-            "--height",
-            n,
-            "--spp",
-            std::to_string(a.spp),
-            "--block",
-            block,
-            "--preset",
-            a.march.preset,
-            "--eps",
-            num(mp.eps),
-            "--min-step",
-            num(mp.min_step),
-            "--t-max",
-            num(mp.t_max),
-            "--max-steps",
-            std::to_string(mp.max_steps),
-            "--normal-h",
-            num(mp.normal_h),
-            "-q",
-            "-o",
-            png};
+    std::vector<std::string> args = {
+        a.scene, "--backend",           "cuda",    "--width", n,    "--height", n,
+        "--spp", std::to_string(a.spp), "--block", block,     "-q", "-o",       png};
+    args.insert(args.end(), march.begin(), march.end());
+    return args;
 }
 
 void write_outputs(const speedup::Report& rep, const std::string& out, bool quiet,
@@ -129,7 +123,8 @@ void write_outputs(const speedup::Report& rep, const std::string& out, bool quie
     if (!quiet) std::printf("wrote %s/{table.md,table.csv,speedup.png,meta.json}\n", out.c_str());
 }
 
-void run_speedup(const SpeedupArgs& a, const Invocation& inv) {
+void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_args,
+                 const Invocation& inv) {
     // Every argument is checked before any work, so a bad one writes nothing.
     std::vector<Block> blocks;
     for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
@@ -168,7 +163,9 @@ void run_speedup(const SpeedupArgs& a, const Invocation& inv) {
                       {"preset", a.march.preset},
                       {"march", run_info::to_json(mp)},
                       {"ncu", ncu.empty() ? nlohmann::json() : nlohmann::json(ncu)},
-                      {"ncu_timeout_s", a.ncu_timeout}};
+                      {"ncu_timeout_s", a.ncu_timeout},
+                      {"ncu_budget_s", a.ncu_budget},
+                      {"march_options", march_args}};
     if (!gpu.available)
         rep.gpu_missing = "GPU rows missing: " + gpu.description +
                           " (CPU rows only; run experiments/gpu/run.sh on a GPU machine)";
@@ -183,6 +180,8 @@ void run_speedup(const SpeedupArgs& a, const Invocation& inv) {
     const std::string profile_png =
         (fs::temp_directory_path() / ("marchlab-ncu-" + std::to_string(::getpid()) + ".png"))
             .string();
+    double ncu_seconds = 0.0; // spent so far, against --ncu-budget
+    bool budget_spent = false;
     for (const int size : a.sizes) {
         scene::Scene s = base;
         s.image.width = s.image.height = size;
@@ -220,9 +219,20 @@ void run_speedup(const SpeedupArgs& a, const Invocation& inv) {
             } catch (const render::Unsupported& e) {
                 throw CommandError(e.what());
             }
-            if (!ncu.empty()) {
+            const int left = a.ncu_budget > 0 ? a.ncu_budget - int(ncu_seconds) : a.ncu_timeout;
+            if (!ncu.empty() && left < 5) {
+                if (!budget_spent)
+                    notes.push_back("ncu skipped from " + std::to_string(size) + "^2 " +
+                                    a.blocks[i] + " on: the --ncu-budget of " +
+                                    std::to_string(a.ncu_budget) + " s was spent");
+                budget_spent = true;
+            } else if (!ncu.empty()) {
+                const auto t0 = std::chrono::steady_clock::now();
                 row.ncu = speedup::profile_render(
-                    ncu, self, render_args(a, mp, size, a.blocks[i], profile_png), a.ncu_timeout);
+                    ncu, self, render_args(a, march_args, size, a.blocks[i], profile_png),
+                    std::min(a.ncu_timeout, left));
+                ncu_seconds +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 std::error_code ec;
                 fs::remove(profile_png, ec);
                 if (!row.ncu->ok)
@@ -277,8 +287,13 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
     cmd->add_option("--ncu-timeout", args->ncu_timeout, "Seconds allowed for each ncu run")
         ->check(CLI::Range(1, 3600))
         ->capture_default_str();
+    cmd->add_option("--ncu-budget", args->ncu_budget,
+                    "Seconds for all ncu runs together (0: no limit); configurations after it is "
+                    "spent get no ncu metrics, and the table says so")
+        ->check(CLI::Range(0, 86400))
+        ->capture_default_str();
     cmd->add_flag("--no-ncu", args->no_ncu, "Skip branch efficiency and occupancy (ncu)");
     add_march_options(cmd, args->march);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
-    cmd->callback([args, inv] { run_speedup(*args, inv); });
+    cmd->callback([args, cmd, inv] { run_speedup(*args, typed_march_options(*cmd), inv); });
 }

@@ -14,6 +14,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -142,12 +144,47 @@ TEST_CASE("ncu's CSV details page gives the three metrics", "[speedup]") {
     CHECK_FALSE(none.error.empty());
 }
 
+TEST_CASE("ncu runs as a subprocess under a time limit", "[speedup]") {
+    test::TempDir dir;
+    // A stand-in for ncu: records its arguments, prints one metric table.
+    const std::string fake = dir.file("ncu"), args = dir.file("args.txt");
+    {
+        std::ofstream f(fake);
+        f << "#!/bin/sh\nprintf '%s\\n' \"$@\" > '" << args << "'\n"
+          << "echo '\"ID\",\"Metric Name\",\"Metric Unit\",\"Metric Value\"'\n"
+          << "echo "
+             "'\"0\",\"smsp__sass_average_branch_targets_threads_uniform.pct\",\"%\",\"98.5\"'\n"
+          << "echo '\"0\",\"sm__warps_active.avg.pct_of_peak_sustained_active\",\"%\",\"80\"'\n"
+          << "echo '\"0\",\"sm__maximum_warps_per_active_cycle_pct\",\"%\",\"1,000\"'\n"
+          << "[ \"$SLOW\" = 1 ] && sleep 30\nexit 0\n";
+    }
+    std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+    const auto m =
+        speedup::profile_render(fake, "/path/marchlab", {"scene.json", "--eps", "1e-4"}, 20);
+    CAPTURE(m.error);
+    REQUIRE(m.ok);
+    CHECK(m.branch_efficiency == Approx(98.5));
+    CHECK(m.theoretical_occupancy == Approx(1000.0)); // thousands separators are read
+    const auto argv = lines(read(args));
+    const std::vector<std::string> tail = {"/path/marchlab", "render", "scene.json", "--eps",
+                                           "1e-4"};
+    REQUIRE(argv.size() > tail.size());
+    CHECK(std::vector<std::string>(argv.end() - long(tail.size()), argv.end()) == tail);
+    CHECK(std::find(argv.begin(), argv.end(), "regex:render_kernel") != argv.end());
+
+    ::setenv("SLOW", "1", 1);
+    const auto slow = speedup::profile_render(fake, "/path/marchlab", {}, 1);
+    ::unsetenv("SLOW");
+    CHECK_FALSE(slow.ok);
+    CHECK(slow.error.find("timed out") != std::string::npos);
+}
+
 TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata", "[speedup][cli]") {
     test::TempDir dir;
     const std::string out = dir.file("speedup");
     const auto r = test::run_command(kBin + " speedup " + kScene +
                                      " --sizes 32 --blocks 8x8 --spp 1 --cpu-runs 1 --runs 2 "
-                                     "--no-ncu --out " +
+                                     "--no-ncu --preset paper --omega 1.2 --no-bounds --out " +
                                      out);
     CAPTURE(r.output);
     REQUIRE(r.status == 0);
@@ -163,6 +200,14 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
     const std::string md = read(out + "/table.md");
     CHECK(md.find("commit:") != std::string::npos);
     CHECK(md.find("host:") != std::string::npos);
+
+    // The march options as typed, kept for the profiled `marchlab render`, which accepts them.
+    CHECK(meta["parameters"]["march_options"] ==
+          nlohmann::json::array({"--preset", "paper", "--omega", "1.2", "--no-bounds"}));
+    const auto render =
+        test::run_command(kBin + " render " + kScene + " --width 8 --height 8 --spp 1 -q -o " +
+                          dir.file("x.png") + " --preset paper --omega 1.2 --no-bounds");
+    CHECK(render.status == 0);
 
     if (render::cuda_available()) {
         REQUIRE(csv.size() == 2);
