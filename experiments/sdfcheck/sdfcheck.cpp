@@ -160,7 +160,7 @@ MeshDistance::MeshDistance(reference::Solid solid) {
     impl->solid = std::move(solid);
     const auto& s = impl->solid;
     if (s.triangles.empty()) throw std::invalid_argument("MeshDistance: no triangles");
-    impl->device = rtcNewDevice("threads=1");
+    impl->device = rtcNewDevice(nullptr); // "threads=1" would cap every TBB loop at one thread
     if (!impl->device) throw std::runtime_error("MeshDistance: rtcNewDevice failed");
     impl->scene = rtcNewScene(impl->device);
     RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);

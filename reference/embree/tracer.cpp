@@ -27,6 +27,10 @@ struct Collector {
     glm::dvec3 o, d;
     std::vector<Crossing>* crossings;               // mesh hits
     std::vector<std::optional<Interval>>* analytic; // quadric and half-space intervals
+    // First-hit mode (scenes without CSG): user geometry reports its nearest crossing at
+    // t >= 0 to Embree as a hit, and meshes report theirs, so traversal stops early.
+    bool first_hit = false;
+    std::optional<Interval>* nearest = nullptr; // first-hit mode: the analytic solid hit
 };
 
 // Records every triangle hit, in double, and rejects it so that traversal goes on.
@@ -51,7 +55,20 @@ void intersect_analytic(const RTCIntersectFunctionNArguments* args) {
     if (!args->valid[0]) return;
     auto* c = reinterpret_cast<Collector*>(args->context);
     const int leaf = static_cast<const UserShape*>(args->geometryUserPtr)->leaf;
-    (*c->analytic)[size_t(leaf)] = analytic_interval((*c->solids)[size_t(leaf)], c->o, c->d, leaf);
+    const auto iv = analytic_interval((*c->solids)[size_t(leaf)], c->o, c->d, leaf);
+    if (!c->first_hit) {
+        (*c->analytic)[size_t(leaf)] = iv;
+        return;
+    }
+    // the t >= 0 crossing, 0 where the origin is inside
+    if (!iv || iv->exit.t < 0.0) return;
+    const double t = std::max(iv->enter.t, 0.0);
+    RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+    if (!(float(t) < rh->ray.tfar)) return;
+    rh->ray.tfar = float(t);
+    rh->hit.geomID = args->geomID;
+    rh->hit.primID = args->primID;
+    *c->nearest = iv;
 }
 
 void bounds_analytic(const RTCBoundsFunctionArguments* args) {
@@ -130,9 +147,12 @@ EmbreeTracer::EmbreeTracer(const scene::Scene& scene)
     : materials_(scene.materials), embree_(std::make_unique<Embree>()) {
     for (size_t i = 0; i < scene.surfaces.size(); ++i)
         roots_.push_back(add(scene.surfaces[i], SimilarityD{}, -1, int(i)));
+    csg_free_ = std::all_of(roots_.begin(), roots_.end(),
+                            [&](int r) { return nodes_[size_t(r)].leaf >= 0; });
 
     Embree& e = *embree_;
-    e.device = rtcNewDevice("threads=1");
+    e.device =
+        rtcNewDevice(nullptr); // "threads=1" would cap every TBB loop of the process at one thread
     if (!e.device) throw std::runtime_error("Embree: cannot create a device");
     e.scene = rtcNewScene(e.device);
     e.shapes.reserve(solids_.size());
@@ -254,6 +274,10 @@ IntervalList EmbreeTracer::intervals(const RayD& ray) const {
 }
 
 RefHit EmbreeTracer::trace(const RayD& ray) const {
+    return csg_free_ ? first_hit(ray) : crossing_hit(ray);
+}
+
+RefHit EmbreeTracer::crossing_hit(const RayD& ray) const {
     for (const Interval& i : intervals(ray)) {
         if (i.exit.t < 0.0) continue;
         RefHit h;
@@ -266,6 +290,46 @@ RefHit EmbreeTracer::trace(const RayD& ray) const {
         return h;
     }
     return {};
+}
+
+RefHit EmbreeTracer::first_hit(const RayD& ray) const {
+    std::optional<Interval> nearest;
+    Collector c;
+    rtcInitIntersectContext(&c.context); // no filter: Embree keeps the closest triangle
+    c.solids = &solids_;
+    c.geometry_leaf = &embree_->geometry_leaf;
+    c.o = ray.origin, c.d = ray.dir;
+    c.first_hit = true;
+    c.nearest = &nearest;
+
+    RTCRayHit rh{};
+    rh.ray.org_x = float(ray.origin.x), rh.ray.org_y = float(ray.origin.y),
+    rh.ray.org_z = float(ray.origin.z);
+    rh.ray.dir_x = float(ray.dir.x), rh.ray.dir_y = float(ray.dir.y),
+    rh.ray.dir_z = float(ray.dir.z);
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xffffffffu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(embree_->scene, &c.context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+
+    RefHit h;
+    h.hit = true;
+    h.leaf = embree_->geometry_leaf[rh.hit.geomID];
+    const Solid& s = solids_[size_t(h.leaf)];
+    if (s.kind == Solid::Kind::Mesh) { // recomputed in double, as in the CSG path
+        h.normal = s.face_normals[rh.hit.primID];
+        // An exit face first: the origin is inside, or the ray grazes an edge where entry
+        // and exit coincide. Rare; the crossing path sorts both out exactly.
+        if (glm::dot(h.normal, ray.dir) >= 0.0) return crossing_hit(ray);
+        h.t = triangle_t(s, int(rh.hit.primID), ray.origin, ray.dir);
+    } else if (nearest->enter.t >= 0.0) {
+        h.t = nearest->enter.t, h.normal = nearest->enter.normal;
+    } else {
+        h.t = 0.0, h.normal = -ray.dir;
+    }
+    return h;
 }
 
 } // namespace reference

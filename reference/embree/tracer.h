@@ -37,6 +37,8 @@ public:
     EmbreeTracer(const EmbreeTracer&) = delete;
     EmbreeTracer& operator=(const EmbreeTracer&) = delete;
 
+    // The first crossing at t >= 0. Scenes without CSG take Embree's closest hit directly;
+    // others evaluate the CSG tree on every crossing's intervals.
     RefHit trace(const RayD& ray) const;
     // The intervals of the whole scene along the ray's t >= 0 part (an interval the origin is
     // inside starts at -inf), for tests and diagnostics.
@@ -52,11 +54,14 @@ private:
     };
     int add(const scene::Node& n, const SimilarityD& parent, int material, int surface);
     IntervalList evaluate(int node, const std::vector<std::optional<Interval>>& leaves) const;
+    RefHit first_hit(const RayD& ray) const;    // Embree's closest hit (no CSG)
+    RefHit crossing_hit(const RayD& ray) const; // the first interval of the CSG tree
 
     std::vector<scene::Material> materials_; // a copy: the tracer may outlive the scene
     std::vector<Solid> solids_;
     std::vector<Node> nodes_;
     std::vector<int> roots_;
+    bool csg_free_ = false; // every top-level surface is a leaf
     struct Embree;
     std::unique_ptr<Embree> embree_;
 };
