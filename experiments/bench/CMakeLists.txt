@@ -9,7 +9,7 @@ target_link_libraries(bench_sdf PRIVATE marchlab_marcher marchlab_run_info bench
 add_executable(bench_render render_bench.cpp)
 # The timing scene is read from the source tree, wherever the binary is run from.
 target_compile_definitions(bench_render PRIVATE MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_render PRIVATE marchlab_marcher marchlab_run_info
+target_link_libraries(bench_render PRIVATE marchlab_marcher marchlab_run_info marchlab_reference
                       benchmark::benchmark)
 
 set_target_properties(bench_sdf bench_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY

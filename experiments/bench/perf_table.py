@@ -25,6 +25,20 @@ FLOOR_SPEEDUP = 1.8  # two threads are at least this many times faster than one
 # paper authors' serial CPU code (double precision, virtual dispatch) on one core of this
 # machine class. Not measured here.
 ANCHOR_AUTHORS_SERIAL_S = 3.7
+# Quoted from shared/DESIGN.md ("Anchors"): Embree's single-ray API on the timing scene, on one
+# core and on two of this machine class. Not measured here; the measured Embree rows are ours.
+ANCHOR_EMBREE_MRAYS = {1: 13.0, 2: 29.0}
+# Issue 7's floor: mean steps per ray on each canonical scene at least this much lower than
+# plain sphere tracing.
+FLOOR_STEP_CUT = 0.30
+CANONICAL = ["spheres", "primitives", "csg", "smooth", "boxes"]
+VARIANTS = [
+    ("plain", "plain"),
+    ("relax", "relaxation only"),
+    ("bounds", "bounds only"),
+    ("clip", "clipping only"),
+    ("precise", "all (precise preset)"),
+]
 
 PRIMITIVES = [
     ("sphere", "sphere"),
@@ -267,12 +281,15 @@ def main():
       "repetitions). Mrays/s counts the colour samples traced (width × height × spp per frame). "
       "Steps are SDF evaluations of a ray's march (normals not included).")
     w("")
-    w("| threads | preset | s / frame (median) | Mrays/s | mean steps / ray | max steps | "
+    w("| threads | renderer / preset | s / frame (median) | Mrays/s | mean steps / ray | max steps | "
       "speedup over 1 thread |")
     w("|---:|---|---:|---:|---:|---:|---:|")
     for x in rows:
         if "error" in x:
             w(f"| ? | {x['preset']} | error: {x['error']} | | | | |")
+            continue
+        if x["preset"] == "embree":
+            w(f"| {x['threads']} | embree (reference) | {x['s']:.3f} | {x['mrays']:.2f} | — | — | — |")
             continue
         sp = (f"{speedup:.2f}x" if x is parallel and speedup
               else "1.00x" if x is serial else "—")
@@ -287,33 +304,82 @@ def main():
         def desc(p):
             return (f"eps {p['eps']:.3g}, min step {p['min_step']:g}, t_max {p['t_max']:g}, "
                     f"max steps {p['max_steps']}, normal h {p['normal_h']:.3g}")
-        w(f"Presets (`marcher/march.h`): *precise*: {desc(presets['precise'])}; *paper*: "
-          f"{desc(presets['paper'])}. The paper preset's hits come from overshooting into the "
-          "surface (steps of at least 0.001), so its step counts and images are not those of "
-          "the precise preset; it is timed on one thread for the record.")
+        w(f"Presets (`marcher/march.h`): *precise*: {desc(presets['precise'])}, over-relaxation "
+          f"omega {presets['precise'].get('omega', 1):g}, bounding spheres "
+          f"{'on' if presets['precise'].get('bounds') else 'off'}, ray clipping "
+          f"{'on' if presets['precise'].get('clip') else 'off'}; *plain*: the same with omega 1 "
+          f"and neither bounds nor clipping (sphere tracing as in the paper, with the precise "
+          f"thresholds); *paper*: {desc(presets['paper'])}. The paper preset's hits come from "
+          "overshooting into the surface (steps of at least 0.001), so its step counts and "
+          "images are not those of the precise preset; it is timed on one thread for the "
+          "record. *embree*: the exact reference (`reference/embree/`): Embree 3's closest hit "
+          "(`rtcIntersect1`) on user geometry with closed-form roots for the spheres, the hit "
+          "recomputed in double, with the same cameras, samples and (double-precision) "
+          "shading; its clock includes building the BVH.")
         w("")
     except (KeyError, ValueError):
         pass
 
+    # --- Marcher against Embree, same scene, same threads ---------------------------------
+    by = {(x["preset"], x["threads"]): x for x in rows if "error" not in x}
+    ratio_lines = []
+    for th in sorted({t for (_, t) in by}):
+        e = by.get(("embree", th))
+        if not e:
+            continue
+        for preset in ("precise", "plain"):
+            m = by.get((preset, th))
+            if m:
+                ratio_lines.append((th, preset, m["mrays"], e["mrays"], m["mrays"] / e["mrays"]))
+    if ratio_lines:
+        w("### The marcher against Embree (same scene, shading and threads, one run)")
+        w("")
+        w("| threads | marcher | marcher Mrays/s | Embree Mrays/s | marcher / Embree |")
+        w("|---:|---|---:|---:|---:|")
+        for th, preset, m, e, r in ratio_lines:
+            w(f"| {th} | {preset} | {m:.2f} | {e:.2f} | **{r:.2f}x** |")
+        w("")
+
     # --- Every scene -----------------------------------------------------------------------
-    scene_rows = [(n, r) for n, r in render.items() if n.startswith("scene/")]
-    if scene_rows:
-        w("## Every canonical and figure scene (all threads, precise preset)")
+    scenes = {}
+    for name, r in render.items():
+        parts = name.split("/")
+        if len(parts) >= 3 and parts[0] == "scene":
+            scenes.setdefault(parts[1], {})[parts[2]] = r
+    cuts = {}
+    if scenes:
+        w("## Every canonical and figure scene (all threads): what each acceleration buys")
         w("")
-        w("Each scene at its own size, spp and seed, colour only, one frame per repetition, median "
-          "over the repetitions. Steps per ray count SDF evaluations while marching, plus the texture "
-          "samples of depth-marched cloud materials.")
+        w("Each scene at its own size, spp and seed, colour only, one frame per repetition, "
+          "median over the repetitions. Steps per ray count SDF evaluations while marching "
+          "(fallbacks of over-relaxation included), plus the texture samples of depth-marched "
+          "cloud materials. *plain*: omega 1, no bounds, no clipping; then each acceleration "
+          "alone; *all*: the precise preset. Embree is timed where the scene is analytic.")
         w("")
-        w("| scene | image | s / frame | Mrays/s | mean steps / ray | max steps |")
-        w("|---|---|---:|---:|---:|---:|")
-        for name, r in scene_rows:
-            label = name.split("/")[1]
-            if "error" in r:
-                w(f"| {label} | error: {r['error']} | | | | |")
-                continue
+        w("| scene | image | " + " | ".join(f"steps: {lab}" for _, lab in VARIANTS)
+          + " | steps cut | s plain | s all | time cut | Mrays/s all | Mrays/s Embree | all / Embree |")
+        w("|---|---|" + "---:|" * (len(VARIANTS) + 7))
+        for label, v in scenes.items():
             image = rctx.get(f"marchlab_image_{label}", "?")
-            w(f"| {label} | {image} | {seconds(r):.3f} | {r['items_per_second'] / 1e6:.2f} | "
-              f"{r.get('steps_per_ray', 0):.1f} | {r.get('max_steps', 0):.0f} |")
+            cells = []
+            for key, _ in VARIANTS:
+                r = v.get(key)
+                cells.append("—" if r is None or "error" in r else f"{r.get('steps_per_ray', 0):.2f}")
+            p, a, e = v.get("plain"), v.get("precise"), v.get("embree")
+            if p and a and "error" not in p and "error" not in a:
+                cut = 1 - a["steps_per_ray"] / p["steps_per_ray"]
+                cuts[label] = cut
+                tcut = 1 - seconds(a) / seconds(p)
+                extra = (f"{100 * cut:.0f} % | {seconds(p):.3f} | {seconds(a):.3f} | "
+                         f"{100 * tcut:.0f} % | {a['items_per_second'] / 1e6:.2f}")
+            else:
+                extra = "— | — | — | — | —"
+            if e and "error" not in e and a and "error" not in a:
+                extra += (f" | {e['items_per_second'] / 1e6:.2f} | "
+                          f"{a['items_per_second'] / e['items_per_second']:.2f}x")
+            else:
+                extra += " | — | —"
+            w(f"| {label} | {image} | " + " | ".join(cells) + f" | {extra} |")
         w("")
 
     # --- Floors --------------------------------------------------------------------------
@@ -342,6 +408,22 @@ def main():
         w("- Two threads: not measured (one hardware thread, or no result); the floor is not "
           "checked by this run.")
     w("")
+    canon = [c for c in CANONICAL if c in cuts]
+    if canon:
+        low = [c for c in canon if cuts[c] < FLOOR_STEP_CUT]
+        mean_cut = statistics.mean(cuts[c] for c in canon)
+        w(f"- Steps per ray, precise against plain, on the canonical scenes: "
+          + ", ".join(f"{c} {100 * cuts[c]:.0f} % fewer" for c in canon)
+          + f" (mean {100 * mean_cut:.0f} %): **"
+          + ("meets" if not low else "does not meet") + f"** the floor of "
+          f"{100 * FLOOR_STEP_CUT:.0f} % fewer on every scene"
+          + (f" (short: {', '.join(low)})" if low else "") + ".")
+    for th, preset, m, e, r in ratio_lines:
+        if preset == "precise":
+            w(f"- The marcher against Embree on {th} thread{'s' if th > 1 else ''}: "
+              f"{m:.2f} against {e:.2f} Mrays/s, {r:.2f}x: **"
+              f"{'meets' if r >= 1 else 'does not meet'}** the floor of at least Embree's rate.")
+    w("")
     w(f"Anchor for comparison, quoted from the project's design notes (`shared/DESIGN.md`), not "
       f"measured here: the paper authors' straightforward serial code (double precision, "
       f"virtual dispatch) takes about {ANCHOR_AUTHORS_SERIAL_S:g} s for this scene at 1024², "
@@ -349,6 +431,11 @@ def main():
     if serial:
         w(f"The one-thread precise render above is {ANCHOR_AUTHORS_SERIAL_S / serial['s']:.1f}x "
           "faster than that figure.")
+    w("The same notes put Embree's single-ray API on this scene at about "
+      f"{ANCHOR_EMBREE_MRAYS[1]:g} Mrays/s on one core and {ANCHOR_EMBREE_MRAYS[2]:g} on two "
+      "(quoted, not measured); the Embree rows above are this project's reference renderer, "
+      "whose user-geometry callbacks, double-precision hit recomputation and double shading "
+      "cost more than that.")
     w("")
     notes = []
     if slower:

@@ -1,8 +1,15 @@
-// Rays per second of the CPU renderer (marcher::render_cpu) on the paper's timing scene,
-// scenes/spheres.json, at the scene's own settings (1024x1024, 8 spp), colour only (no AOV
-// planes, so no pixel-centre rays): the precise preset on one thread (the serial baseline) and
-// on all hardware threads, and the paper preset on one thread (its semantics differ: a 0.001
-// minimum step and t_max 1000, so its step counts are not comparable with the precise ones).
+// Rays per second of the CPU renderer (marcher::render_cpu) and of the Embree reference
+// (reference::render_embree, exact single-ray tracing with the same cameras, samples and
+// shading), measured in one run.
+//
+// On the paper's timing scene, scenes/spheres.json at its own settings (1024x1024, 8 spp),
+// colour only: the marcher's precise preset (relaxation, bounds and clipping on), the same
+// with all three off ("plain" sphere tracing), Embree, each on one thread and on all, and
+// the paper preset on one thread (its semantics differ: a 0.001 minimum step and t_max 1000).
+//
+// On every canonical and figure scene, all threads: the marcher plain, with each
+// acceleration alone (relax, bounds, clip), with all (precise), and Embree where the scene is
+// analytic.
 //
 // items_per_second is rays/s (colour samples traced, wall clock); the counters are the
 // renderer's own numbers: s_per_frame (its internal clock), steps_per_ray (mean SDF evaluations
@@ -10,6 +17,7 @@
 #include "experiments/common/run_info.h"
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
+#include "reference/embree/render_embree.h"
 #include "scenes/loader.h"
 
 #include <benchmark/benchmark.h>
@@ -69,6 +77,66 @@ void BM_render(benchmark::State& state, const Target* t, marcher::MarchParams mp
     state.counters["max_steps"] = max_steps;
 }
 
+// The Embree reference on the same scene; its clock includes building the BVH (small for
+// these scenes), as a user of it would pay.
+void BM_embree(benchmark::State& state, const Target* t, int threads, bool* warmed) {
+    image::AovImage img(t->desc.image.width, t->desc.image.height, false);
+    if (!*warmed) {
+        reference::render_embree(t->desc, img, threads);
+        *warmed = true;
+    }
+    std::int64_t rays = 0;
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const auto s = reference::render_embree(t->desc, img, threads);
+        rays += s.rays;
+        seconds += s.seconds;
+        benchmark::DoNotOptimize(img.rgb.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(rays);
+    state.counters["render_threads"] = threads;
+    state.counters["s_per_frame"] = seconds / double(state.iterations());
+}
+
+// The march variants compared: plain sphere tracing, each acceleration alone, all of them.
+struct Variant {
+    const char* name;
+    marcher::MarchParams mp;
+};
+std::vector<Variant> variants() {
+    marcher::MarchParams plain = marcher::precise_preset();
+    plain.omega = 1.0f, plain.bounds = false, plain.clip = false;
+    marcher::MarchParams relax = plain, bounds = plain, clip = plain;
+    relax.omega = marcher::precise_preset().omega;
+    bounds.bounds = true;
+    clip.clip = true;
+    return {{"plain", plain},
+            {"relax", relax},
+            {"bounds", bounds},
+            {"clip", clip},
+            {"precise", marcher::precise_preset()}};
+}
+
+// The program for a variant: bounds are compiled in (or not); clipping regions always are
+// (MarchParams::clip decides whether they are used).
+std::unique_ptr<marcher::Program> compile_for(const scene::Scene& s,
+                                              const marcher::MarchParams& mp) {
+    return marcher::compile(s, {.bounds = mp.bounds, .clip = true});
+}
+
+bool analytic(const scene::Scene& s) {
+    try {
+        image::AovImage probe(1, 1, false);
+        scene::Scene tiny = s;
+        tiny.image.width = tiny.image.height = tiny.image.spp = 1;
+        reference::render_embree(tiny, probe, 1);
+        return true;
+    } catch (const reference::UnsupportedScene&) {
+        return false;
+    }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -76,76 +144,104 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
-    Target t;
+    const int all = std::max(1, int(std::thread::hardware_concurrency()));
+    const std::vector<Variant> vs = variants();
+    // Targets live until the benchmarks have run; one per (scene, variant).
+    std::vector<std::unique_ptr<Target>> targets;
+    auto make_target = [&](const std::string& path, const marcher::MarchParams& mp) -> Target* {
+        auto t = std::make_unique<Target>();
+        t->desc = scene::load_scene(path);
+        t->prog = compile_for(t->desc, mp);
+        const int w = t->desc.image.width, h = t->desc.image.height;
+        t->rgb.assign(size_t(w) * size_t(h) * 3, 0.0f);
+        t->view.width = w, t->view.height = h, t->view.rgb = t->rgb.data();
+        targets.push_back(std::move(t));
+        return targets.back().get();
+    };
+    static bool warmed[64] = {};
+    int warm = 0;
+
     const std::string path = std::string(MARCHLAB_SOURCE_DIR) + "/" + kScene;
+    Target* spheres = nullptr;
     try {
-        t.desc = scene::load_scene(path);
-        t.prog = marcher::compile(t.desc);
+        spheres = make_target(path, marcher::precise_preset());
+        const std::string base = "render/spheres_" + std::to_string(spheres->desc.image.width) +
+                                 "x" + std::to_string(spheres->desc.image.height) + "_" +
+                                 std::to_string(spheres->desc.image.spp) + "spp/";
+        Target* plain = make_target(path, vs.front().mp);
+        for (const int threads : {1, all}) {
+            const std::string th = "/threads:" + std::string(threads == 1 ? "1" : "all");
+            benchmark::RegisterBenchmark((base + "precise" + th).c_str(), BM_render, spheres,
+                                         marcher::precise_preset(), threads, &warmed[warm++])
+                ->UseRealTime()
+                ->Iterations(kFrames)
+                ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark((base + "plain" + th).c_str(), BM_render, plain,
+                                         vs.front().mp, threads, &warmed[warm++])
+                ->UseRealTime()
+                ->Iterations(kFrames)
+                ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark((base + "embree" + th).c_str(), BM_embree, spheres,
+                                         threads, &warmed[warm++])
+                ->UseRealTime()
+                ->Iterations(kFrames)
+                ->Unit(benchmark::kMillisecond);
+        }
+        Target* paper = make_target(path, marcher::paper_preset());
+        benchmark::RegisterBenchmark((base + "paper/threads:1").c_str(), BM_render, paper,
+                                     marcher::paper_preset(), 1, &warmed[warm++])
+            ->UseRealTime()
+            ->Iterations(kFrames)
+            ->Unit(benchmark::kMillisecond);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_render: %s\n", e.what());
         return 1;
     }
-    const int w = t.desc.image.width, h = t.desc.image.height;
-    t.rgb.assign(size_t(w) * size_t(h) * 3, 0.0f);
-    t.view.width = w, t.view.height = h, t.view.rgb = t.rgb.data();
 
-    const int all = std::max(1, int(std::thread::hardware_concurrency()));
-    const std::string base = "render/spheres_" + std::to_string(w) + "x" + std::to_string(h) + "_" +
-                             std::to_string(t.desc.image.spp) + "spp/";
-    struct Config {
-        const char* name;
-        marcher::MarchParams mp;
-        int threads;
-        bool warmed = false;
-    };
-    Config configs[] = {{"precise/threads:1", marcher::precise_preset(), 1},
-                        {"precise/threads:all", marcher::precise_preset(), all},
-                        {"paper/threads:1", marcher::paper_preset(), 1}};
-    for (Config& c : configs)
-        benchmark::RegisterBenchmark((base + c.name).c_str(), BM_render, &t, c.mp, c.threads,
-                                     &c.warmed)
-            ->UseRealTime()
-            ->Iterations(kFrames)
-            ->Unit(benchmark::kMillisecond);
-
-    // Every canonical and figure scene once per repetition, all threads, precise preset.
+    // Every canonical and figure scene once per repetition, all threads.
     static const char* const kScenes[] = {"spheres", "primitives",   "csg",
                                           "smooth",  "boxes",        "teaser",
                                           "clouds",  "displacement", "mandelbulb"};
-    std::vector<std::unique_ptr<Target>> scenes;
-    static bool warmed = true; // the spheres benchmarks above have started TBB's workers
+    static bool started = true; // the benchmarks above have started TBB's workers
     for (const char* name : kScenes) {
-        auto s = std::make_unique<Target>();
+        const std::string file = std::string(MARCHLAB_SOURCE_DIR) + "/scenes/" + name + ".json";
         try {
-            s->desc =
-                scene::load_scene(std::string(MARCHLAB_SOURCE_DIR) + "/scenes/" + name + ".json");
-            s->prog = marcher::compile(s->desc);
+            Target* first = nullptr;
+            for (const Variant& v : vs) {
+                Target* t = make_target(file, v.mp);
+                if (!first) first = t;
+                benchmark::RegisterBenchmark((std::string("scene/") + name + "/" + v.name).c_str(),
+                                             BM_render, t, v.mp, all, &started)
+                    ->UseRealTime()
+                    ->Iterations(1)
+                    ->Unit(benchmark::kMillisecond);
+            }
+            if (analytic(first->desc))
+                benchmark::RegisterBenchmark((std::string("scene/") + name + "/embree").c_str(),
+                                             BM_embree, first, all, &started)
+                    ->UseRealTime()
+                    ->Iterations(1)
+                    ->Unit(benchmark::kMillisecond);
+            const auto& img = first->desc.image;
+            benchmark::AddCustomContext(std::string("marchlab_image_") + name,
+                                        std::to_string(img.width) + "x" +
+                                            std::to_string(img.height) + ", " +
+                                            std::to_string(img.spp) + " spp");
         } catch (const std::exception& e) {
             std::fprintf(stderr, "bench_render: %s\n", e.what());
             return 1;
         }
-        const int sw = s->desc.image.width, sh = s->desc.image.height;
-        s->rgb.assign(size_t(sw) * size_t(sh) * 3, 0.0f);
-        s->view.width = sw, s->view.height = sh, s->view.rgb = s->rgb.data();
-        benchmark::AddCustomContext(std::string("marchlab_image_") + name,
-                                    std::to_string(sw) + "x" + std::to_string(sh) + ", " +
-                                        std::to_string(s->desc.image.spp) + " spp");
-        benchmark::RegisterBenchmark((std::string("scene/") + name).c_str(), BM_render, s.get(),
-                                     marcher::precise_preset(), all, &warmed)
-            ->UseRealTime()
-            ->Iterations(1)
-            ->Unit(benchmark::kMillisecond);
-        scenes.push_back(std::move(s));
     }
+    const auto& img = spheres->desc.image;
+    const int w = img.width, h = img.height;
 
     benchmark::AddCustomContext("marchlab_command", command);
     benchmark::AddCustomContext("marchlab_build", run_info::build_json().dump());
     benchmark::AddCustomContext("marchlab_host", run_info::host_description());
     benchmark::AddCustomContext("marchlab_scene", kScene);
     benchmark::AddCustomContext("marchlab_image", std::to_string(w) + "x" + std::to_string(h) +
-                                                      ", " + std::to_string(t.desc.image.spp) +
-                                                      " spp, seed " +
-                                                      std::to_string(t.desc.image.seed));
+                                                      ", " + std::to_string(img.spp) +
+                                                      " spp, seed " + std::to_string(img.seed));
     benchmark::AddCustomContext("marchlab_precise_preset",
                                 run_info::to_json(marcher::precise_preset()).dump());
     benchmark::AddCustomContext("marchlab_paper_preset",
