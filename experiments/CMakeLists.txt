@@ -9,7 +9,7 @@ add_dependencies(marchlab_run_info marchlab_build_info_gen)
 target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_run_info PUBLIC marchlab_marcher nlohmann_json::nlohmann_json)
 
-add_library(marchlab_backends STATIC render/backend.cpp)
+add_library(marchlab_backends STATIC render/backend.cpp render/resources.cpp)
 target_include_directories(marchlab_backends PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_backends PUBLIC marchlab_marcher marchlab_reference marchlab_image)
 if(MARCHLAB_HAVE_CUDA)

@@ -37,11 +37,17 @@ marchlab_test(experiments_tests
   experiments/render_command_test.cpp
   experiments/sdfcheck_test.cpp
   experiments/speedup_test.cpp
-  experiments/regress_test.cpp)
+  experiments/regress_test.cpp
+  experiments/hardening_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
 marchlab_test(reference_tests
   reference/interval_test.cpp
   reference/tracer_test.cpp)
+
+# The scene fuzzer's bounded run (clang sanitizer build only).
+if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+endif()
 
 # GPU against CPU images: skips (exit 77) with the reason where no GPU is usable, as in CI.
 if(MARCHLAB_HAVE_CUDA)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
@@ -88,6 +89,17 @@ void write_image(const AovImage& img, const std::string& path, const Metadata& m
     if (!out) throw ImageError(path + ": cannot create a writer: " + OIIO::geterror());
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
     std::vector<float> pixels = exr ? interleave(img) : img.rgb;
+    // A NaN or Inf would be a silent wrong image (PNG clamps it away, EXR keeps it): refuse.
+    for (size_t k = 0; k < pixels.size(); ++k) {
+        if (std::isfinite(pixels[k])) continue;
+        const size_t px = k / size_t(nc);
+        throw ImageError(path + ": channel " +
+                         (exr ? kExrChannels[k % size_t(nc)] : std::string(1, "RGB"[k % 3])) +
+                         " of pixel (" + std::to_string(px % size_t(img.width)) + ", " +
+                         std::to_string(px / size_t(img.width)) + ") is " +
+                         (std::isnan(pixels[k]) ? "NaN" : "infinite") +
+                         "; nothing written (a renderer bug: please report it)");
+    }
     bool ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) &&
               out->close();
     std::string err = ok ? "" : out->geterror();

@@ -47,7 +47,8 @@ FileKind file_kind(const std::string& path);
 // directory. Meant for before a render, so that a bad path fails fast.
 void check_writable(const std::string& path);
 
-// Writes `img` to `path` atomically. An EXR needs the AOVs. Throws ImageError.
+// Writes `img` to `path` atomically. An EXR needs the AOVs. Throws ImageError, also when a
+// value is NaN or infinite (nothing is written then).
 void write_image(const AovImage& img, const std::string& path, const Metadata& meta = {});
 
 // Reads a file written by write_image (PNG: colour only). Throws ImageError.

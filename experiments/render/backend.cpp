@@ -1,5 +1,6 @@
 #include "experiments/render/backend.h"
 
+#include "experiments/render/resources.h"
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "reference/embree/render_embree.h"
@@ -119,6 +120,11 @@ Outcome render_cuda(const scene::Scene& s, const Request& req) {
 } // namespace
 
 Outcome render_scene(const scene::Scene& s, const Request& req) {
+    try {
+        check_memory(s.image.width, s.image.height, req.aovs, available_bytes());
+    } catch (const std::runtime_error& e) {
+        throw Unsupported(s.source + ": " + e.what());
+    }
     switch (req.backend) {
     case Backend::Cpu:
         return render_cpu(s, req);

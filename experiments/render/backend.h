@@ -53,8 +53,9 @@ struct Unsupported : std::runtime_error {
 // Whether this build has the CUDA backend and a GPU is usable, and a line saying which or why not.
 bool cuda_available(std::string* description = nullptr);
 
-// Renders the scene as described (its image settings included). Throws Unsupported, and
-// std::runtime_error when a CUDA call fails.
+// Renders the scene as described (its image settings included). Throws Unsupported (also
+// when the image would not fit in memory, resources.h), and std::runtime_error when a CUDA
+// call fails.
 Outcome render_scene(const scene::Scene& scene, const Request& req);
 
 } // namespace render
