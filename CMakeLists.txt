@@ -23,6 +23,16 @@ if(MARCHLAB_NATIVE)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
 
+# The sanitizer build that tests/run.sh runs the whole suite under: AddressSanitizer and
+# UndefinedBehaviorSanitizer, every report fatal. With clang it also builds the scene fuzzer.
+option(MARCHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(MARCHLAB_SANITIZE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(glm REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO config lists OpenCV's include directory, which exists only when

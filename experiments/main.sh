@@ -2,7 +2,8 @@
 # The main job: installs what is missing, builds, renders the canonical scenes into
 # results/renders/, validates the marcher against the exact Embree reference into
 # results/validation/, checks every SDF against true distances (results/sdfcheck.md) and
-# regenerates the paper's figures (results/figures/). Each output records how it was made.
+# regenerates the paper's figures (results/figures/), checks the golden images and writes
+# results/reliability.md. Each output records how it was made.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash experiments/install_deps.sh
@@ -46,3 +47,8 @@ bash experiments/validate/epsilon_sweep.sh build 256
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md
 ./build/marchlab figures --out results/figures
+
+# Every scene against its golden image (a regression fails the main job), and the record of
+# bad inputs and faults (with the sanitizer build's fuzzer when tests/run.sh has built it).
+./build/marchlab regress --out build/regress
+bash experiments/reliability/run.sh build build-asan

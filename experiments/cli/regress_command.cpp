@@ -121,6 +121,8 @@ std::string summary_markdown(const RegressArgs& a, const Invocation& inv,
        << "- host: " << run_info::host_description() << "\n"
        << "- golden images: " << a.golden << " (made by `" << manifest.value("command", "?")
        << "` at commit " << manifest["build"].value("commit", "?") << ")\n"
+       << "- golden images' compiler: " << manifest["build"].value("compiler", "?")
+       << "; this build's: " << run_info::build_json().value("compiler", "?") << "\n"
        << "- parameters: `" << parameters(a).dump() << "`\n"
        << "- a pixel fails when a colour channel differs by more than " << t.color_threshold
        << ", or |Z - Z_golden| / Z_golden > " << t.z_relative << "; an image fails when more than "
@@ -155,6 +157,12 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
         throw CommandError(manifest_path.string() + ": golden images were made with " +
                            manifest.value("parameters", nlohmann::json()).dump() +
                            ", not the requested " + parameters(a).dump());
+    const std::string made_by = manifest["build"].value("compiler", "?"),
+                      this_build = run_info::build_json().value("compiler", "?");
+    if (made_by != this_build)
+        std::printf("regress: note: the golden images were made by %s, this build is %s; "
+                    "rounding differs, chaotic scenes (the Mandelbulb) may fail\n",
+                    made_by.c_str(), this_build.c_str());
     fs::create_directories(a.out);
     std::vector<Row> rows;
     std::vector<std::string> failed;

@@ -66,8 +66,11 @@ TEST_CASE("regress catches a sphere one percent larger and nothing else", "[regr
     test::TempDir tmp;
     const fs::path scenes = tmp.path() / "scenes";
     fs::copy(fs::path(MARCHLAB_SOURCE_DIR) / "scenes", scenes, fs::copy_options::recursive);
+    // The Mandelbulb's estimator is chaotic: another compiler (the sanitizer build's) turns
+    // rounding into whole pixels there. regress_golden_images covers it in the Release build.
     for (const auto& e : fs::directory_iterator(scenes))
-        if (e.path().extension() != ".json") fs::remove_all(e.path());
+        if (e.path().extension() != ".json" || e.path().stem() == "mandelbulb")
+            fs::remove_all(e.path());
     std::ifstream in(scenes / "spheres.json");
     std::stringstream text;
     text << in.rdbuf();

@@ -104,7 +104,9 @@ TEST_CASE("estimate_normal matches the sphere's radial direction", "[march]") {
         const glm::vec3 p = c + 0.5f * n;
         const glm::vec3 est = marcher::estimate_normal(*prog, p, 1e-4f);
         CAPTURE(n.x, n.y, n.z, est.x, est.y, est.z);
-        CHECK(glm::dot(est, n) > std::cos(glm::radians(0.05f)));
+        // Float rounding of d near |p| = 2 (an ulp, 2.4e-7) over the 2h = 2e-4 baseline bounds
+        // the error at about 1.2e-3 rad = 0.07 degrees, whatever the compiler contracts.
+        CHECK(glm::dot(est, n) > std::cos(glm::radians(0.1f)));
     }
 }
 

@@ -35,8 +35,9 @@ TEST_CASE("displaced spheres stay within their documented Lipschitz bounds", "[p
          {std::pair{0.12f, 10.0f}, std::pair{0.3f, 3.0f}, std::pair{-0.2f, 6.0f}}) {
         const float bound = marcher::perturbed_sphere_lipschitz(c, f);
         const double seen = sampled_lipschitz(
-            [&](glm::vec3 p) { return marcher::sdPerturbedSphere(p, 1.0f, c, f, 0.3f); }, 1.5f,
-            100000, 1);
+            // by value: clang 14 cannot capture structured bindings
+            [c = c, f = f](glm::vec3 p) { return marcher::sdPerturbedSphere(p, 1.0f, c, f, 0.3f); },
+            1.5f, 100000, 1);
         CAPTURE(c, f, bound, seen);
         CHECK(seen <= bound * (1.0 + 1e-3) + 1e-3);
         CHECK(seen > 0.5 * bound); // the bound is not absurdly loose
@@ -45,8 +46,10 @@ TEST_CASE("displaced spheres stay within their documented Lipschitz bounds", "[p
     for (const auto& [a, f, oct] : {std::tuple{0.15f, 3.0f, 4}, std::tuple{0.3f, 5.0f, 1}}) {
         const float bound = marcher::perlin_sphere_lipschitz(a, f, oct);
         const double seen = sampled_lipschitz(
-            [&](glm::vec3 p) { return marcher::sdPerlinSphere(table, p, 1.0f, a, f, oct); }, 1.5f,
-            100000, 2);
+            [&table, a = a, f = f, oct = oct](glm::vec3 p) {
+                return marcher::sdPerlinSphere(table, p, 1.0f, a, f, oct);
+            },
+            1.5f, 100000, 2);
         CAPTURE(a, f, oct, bound, seen);
         CHECK(seen <= bound * (1.0 + 1e-3) + 1e-3);
     }
