@@ -63,7 +63,10 @@ void check_writable(const std::string& path) {
     const fs::path dir =
         fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw ImageError(path + ": output directory does not exist");
+    if (!fs::is_directory(dir, ec))
+        throw ImageError(path + ": " +
+                         (fs::exists(dir, ec) ? dir.string() + " is not a directory"
+                                              : "output directory does not exist"));
     if (::access(dir.c_str(), W_OK) != 0)
         throw ImageError(path + ": output directory is not writable");
     if (fs::is_directory(path, ec)) throw ImageError(path + ": is a directory");

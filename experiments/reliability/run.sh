@@ -50,12 +50,16 @@ row "32768 x 32768 with an EXR (AOVs): more than this machine's memory" 1 \
 
 # 3. Unwritable outputs, before any rendering (a 4096^2, 64 spp Mandelbulb would take minutes).
 echo x > "$tmp/file"
+what=("a missing directory" "a file where the directory should be" "a directory" \
+  "an unknown extension")
+i=0
 for o in "$tmp/no/such/dir/x.png" "$tmp/file/x.png" "$tmp/" "$tmp/x.tiff"; do
   start=$(date +%s.%N)
   r=$(timeout 60 "$bin" render scenes/mandelbulb.json --width 4096 --height 4096 --spp 64 -o "$o" 2>&1); rc=$?
   secs=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
-  row "output \`${o#"$tmp"/}\` (missing directory, a file as directory, a directory, unknown extension)" 1 \
-    "exit $rc after $secs s: \`${r//$tmp\//}\`"
+  row "output path with ${what[$i]} (\`TMP/${o#"$tmp"/}\`), for a render of minutes" 1 \
+    "exit $rc after $secs s: \`${r//$tmp/TMP}\`"
+  i=$((i + 1))
 done
 
 # 4. Signals mid-render: the previous file at the output path stays as it was.
