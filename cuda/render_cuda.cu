@@ -101,6 +101,21 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
     check(cudaMemcpyToSymbol(c_program, &prog, sizeof(marcher::Program)), "cudaMemcpyToSymbol");
 
     const size_t n = size_t(host.width) * size_t(host.height);
+    // The planes' size against the device's free memory first: one clear line, not an
+    // out-of-memory error from the third allocation.
+    const size_t planes = 3 + (host.z ? 1 : 0) + (host.normal ? 3 : 0) + (host.mask ? 1 : 0) +
+                          (host.steps ? 1 : 0) + (host.id ? 1 : 0);
+    size_t free_bytes = 0, total_bytes = 0;
+    check(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
+    if (n * planes * sizeof(float) > free_bytes) {
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "CUDA backend: a %dx%d image needs %.2f GiB of GPU memory, %.2f GiB free of "
+                      "%.2f GiB; render it smaller or on the CPU",
+                      host.width, host.height, double(n * planes * sizeof(float)) / (1 << 30),
+                      double(free_bytes) / (1 << 30), double(total_bytes) / (1 << 30));
+        throw CudaError(msg);
+    }
     DeviceBuffer rgb(3 * n, true), z(n, host.z), normal(3 * n, host.normal), mask(n, host.mask),
         steps(n, host.steps), id(n, host.id);
     marcher::FrameView dev_out{host.width, host.height, rgb.ptr,   z.ptr,
