@@ -75,6 +75,20 @@ void bounds_analytic(const RTCBoundsFunctionArguments* args) {
     *args->bounds_o = static_cast<const UserShape*>(args->geometryUserPtr)->bounds;
 }
 
+// The ray as Embree takes it: from t = 0, unbounded, no hit yet.
+RTCRayHit embree_ray(const RayD& ray) {
+    RTCRayHit rh{};
+    rh.ray.org_x = float(ray.origin.x), rh.ray.org_y = float(ray.origin.y),
+    rh.ray.org_z = float(ray.origin.z);
+    rh.ray.dir_x = float(ray.dir.x), rh.ray.dir_y = float(ray.dir.y),
+    rh.ray.dir_z = float(ray.dir.z);
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xffffffffu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
 RTCBounds world_bounds(const Solid& s) {
     double r = 0.0;
     switch (s.kind) {
@@ -227,15 +241,7 @@ IntervalList EmbreeTracer::intervals(const RayD& ray) const {
     c.crossings = &crossings;
     c.analytic = &leaves;
 
-    RTCRayHit rh{};
-    rh.ray.org_x = float(ray.origin.x), rh.ray.org_y = float(ray.origin.y),
-    rh.ray.org_z = float(ray.origin.z);
-    rh.ray.dir_x = float(ray.dir.x), rh.ray.dir_y = float(ray.dir.y),
-    rh.ray.dir_z = float(ray.dir.z);
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xffffffffu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = embree_ray(ray);
     rtcIntersect1(embree_->scene, &c.context, &rh);
 
     // Each mesh is convex: it spans from its first entry to its last exit along the ray. A
@@ -302,15 +308,7 @@ RefHit EmbreeTracer::first_hit(const RayD& ray) const {
     c.first_hit = true;
     c.nearest = &nearest;
 
-    RTCRayHit rh{};
-    rh.ray.org_x = float(ray.origin.x), rh.ray.org_y = float(ray.origin.y),
-    rh.ray.org_z = float(ray.origin.z);
-    rh.ray.dir_x = float(ray.dir.x), rh.ray.dir_y = float(ray.dir.y),
-    rh.ray.dir_z = float(ray.dir.z);
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xffffffffu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = embree_ray(ray);
     rtcIntersect1(embree_->scene, &c.context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
 
