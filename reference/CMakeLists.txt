@@ -1,5 +1,6 @@
 # Independent reference renderers. They read scenes/ and write experiments/image/, and never
-# include marcher/.
+# include marcher/. POV-Ray is an external program (`povray`, found on PATH at run time), so
+# its exporter and runner need nothing at build time.
 find_package(embree 3 REQUIRED)
 
 add_library(marchlab_reference STATIC
@@ -7,6 +8,10 @@ add_library(marchlab_reference STATIC
   embree/interval.cpp
   embree/solid.cpp
   embree/tracer.cpp
-  embree/render_embree.cpp)
+  embree/render_embree.cpp
+  common/run_program.cpp
+  povray/sdl_writer.cpp
+  povray/povray_runner.cpp
+  povray/render_povray.cpp)
 target_include_directories(marchlab_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_reference PUBLIC marchlab_scenes marchlab_image glm::glm TBB::tbb embree)

@@ -42,7 +42,10 @@ marchlab_test(experiments_tests
 target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
 marchlab_test(reference_tests
   reference/interval_test.cpp
-  reference/tracer_test.cpp)
+  reference/tracer_test.cpp
+  reference/run_program_test.cpp
+  reference/sdl_writer_test.cpp
+  reference/render_povray_test.cpp)
 
 # The scene fuzzer's bounded run (clang sanitizer build only).
 if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")

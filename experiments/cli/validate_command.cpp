@@ -19,6 +19,7 @@ struct ValidateArgs {
     std::string out = "results/validation";
     std::optional<int> width, height;
     int threads = 0;
+    std::string reference = "embree"; // which exact renderer judges the marcher
     MarchOptions march;
     validate::Thresholds limits;
     bool quiet = false;
@@ -41,12 +42,12 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     req.threads = a.threads;
     req.aovs = true;
     req.max_distance = req.march.t_max; // the marcher gives up there; so does the reference
-    render::Outcome marcher, embree;
+    render::Outcome marcher, exact;
     try {
         req.backend = render::Backend::Cpu;
         marcher = render::render_scene(s, req);
-        req.backend = render::Backend::Embree;
-        embree = render::render_scene(s, req);
+        req.backend = render::parse_backend(a.reference);
+        exact = render::render_scene(s, req);
     } catch (const render::Unsupported& e) {
         throw CommandError(e.what());
     }
@@ -55,19 +56,21 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     r.scene = path;
     r.name = std::filesystem::path(path).stem().string();
     r.width = s.image.width, r.height = s.image.height;
-    r.seconds_a = marcher.seconds, r.seconds_b = embree.seconds;
+    r.seconds_a = marcher.seconds, r.seconds_b = exact.seconds;
     r.mean_steps_a = marcher.mean_steps;
-    r.cmp = validate::compare(marcher.image, embree.image, validate::scene_extent(s));
+    r.cmp = validate::compare(marcher.image, exact.image, validate::scene_extent(s));
     r.failures = a.limits.failures(r.cmp);
 
-    const OIIO::ImageBuf heat = validate::dz_heatmap(marcher.image, embree.image);
+    const OIIO::ImageBuf heat = validate::dz_heatmap(marcher.image, exact.image);
     validate::write_png(heat, dir + "/" + r.name + "_dz.png");
-    validate::write_png(validate::mask_map(marcher.image, embree.image),
+    validate::write_png(validate::mask_map(marcher.image, exact.image),
                         dir + "/" + r.name + "_mask.png");
-    validate::write_png(validate::contact_sheet(
-                            {validate::colour(marcher.image), validate::colour(embree.image), heat},
-                            {"marcher (" + a.march.preset + ")", "Embree (exact)", "|dZ|"}),
-                        dir + "/" + r.name + "_sheet.png");
+    validate::write_png(
+        validate::contact_sheet(
+            {validate::colour(marcher.image), validate::colour(exact.image), heat},
+            {"marcher (" + a.march.preset + ")",
+             a.reference == "povray" ? "POV-Ray (exact)" : "Embree (exact)", "|dZ|"}),
+        dir + "/" + r.name + "_sheet.png");
     return r;
 }
 
@@ -82,10 +85,12 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
     run.build = run_info::build_json().dump();
     run.host = run_info::host_description();
     run.thresholds = a.limits;
+    run.b = a.reference;
     run.parameters = {{"preset", a.march.preset},
                       {"march", run_info::to_json(a.march.params())},
                       {"spp", 1},
                       {"threads", a.threads},
+                      {"reference", a.reference},
                       {"reference_max_distance", "t_max"}};
     std::vector<std::string> failed;
     for (const auto& path : a.scenes) {
@@ -114,8 +119,9 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
     auto args = std::make_shared<ValidateArgs>();
     CLI::App* cmd = app.add_subcommand(
         "validate",
-        "Render scenes with the marcher and with the exact Embree reference at pixel centres, and "
-        "report per-pixel differences (mask, depth, normal, colour) with images and summary.md");
+        "Render scenes with the marcher and with an exact reference (Embree or POV-Ray) at pixel "
+        "centres, and report per-pixel differences (mask, depth, normal, colour) with images and "
+        "summary.md");
     cmd->add_option("scenes", args->scenes, "Scene files (analytic scenes: no smooth blends)")
         ->required();
     cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
@@ -124,6 +130,11 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
     cmd->add_option("--height", args->height, "Image height (overrides the scene)")
         ->check(CLI::Range(1, 32768));
     cmd->add_option("--threads", args->threads, "CPU threads; 0 = all")->check(CLI::Range(0, 4096));
+    cmd->add_option("--reference", args->reference,
+                    "The exact renderer the marcher is compared with: embree, or povray (POV-Ray "
+                    "3.7, the povray program)")
+        ->check(CLI::IsMember({"embree", "povray"}))
+        ->capture_default_str();
     add_march_options(cmd, args->march);
     cmd->add_option("--max-mask-percent", args->limits.max_mask_percent,
                     "Fail when more than this % of pixels are hit by one renderer only")

@@ -4,6 +4,7 @@
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "reference/embree/render_embree.h"
+#include "reference/povray/render_povray.h"
 
 #ifdef MARCHLAB_HAVE_CUDA
 #include "cuda/render_cuda.h"
@@ -16,6 +17,7 @@ Backend parse_backend(const std::string& name) {
     if (name == "embree") return Backend::Embree;
     if (name == "cuda") return Backend::Cuda;
     if (name == "auto") return Backend::Auto;
+    if (name == "povray") return Backend::Povray;
     throw std::invalid_argument("unknown backend \"" + name + "\"");
 }
 
@@ -27,6 +29,8 @@ const char* backend_name(Backend b) {
         return "embree";
     case Backend::Cuda:
         return "cuda";
+    case Backend::Povray:
+        return "povray";
     default:
         return "auto";
     }
@@ -93,6 +97,26 @@ Outcome render_embree(const scene::Scene& s, const Request& req) {
     return out;
 }
 
+Outcome render_povray(const scene::Scene& s, const Request& req) {
+    Outcome out;
+    out.used = Backend::Povray;
+    out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
+    reference::povray::PovrayOptions opt;
+    opt.runner.threads = req.threads;
+    opt.max_distance = req.max_distance;
+    try {
+        const auto st = reference::povray::render_povray(s, out.image, opt);
+        out.seconds = st.seconds, out.rays = st.rays;
+    } catch (const reference::povray::Unsupported& e) {
+        throw Unsupported(s.source + ": " + e.what() +
+                          " (the POV-Ray reference renders analytic scenes only)");
+    } catch (const reference::povray::PovrayError& e) {
+        throw Unsupported(s.source + ": " + e.what());
+    }
+    if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
+    return out;
+}
+
 Outcome render_cuda(const scene::Scene& s, const Request& req) {
 #ifdef MARCHLAB_HAVE_CUDA
     const auto prog = compile(s, req);
@@ -132,6 +156,8 @@ Outcome render_scene(const scene::Scene& s, const Request& req) {
         return render_embree(s, req);
     case Backend::Cuda:
         return render_cuda(s, req);
+    case Backend::Povray:
+        return render_povray(s, req);
     default: {
         std::string why;
         if (cuda_available(&why)) return render_cuda(s, req);

@@ -1,5 +1,6 @@
-// One entry point for every renderer the experiments compare: the marcher on the CPU and the
-// Embree reference (later also CUDA, POV-Ray, Blender), each filling the same AovImage.
+// One entry point for every renderer the experiments compare: the marcher on the CPU or CUDA,
+// the Embree reference and the POV-Ray reference (later also Blender), each filling the same
+// AovImage.
 #pragma once
 
 #include "experiments/image/aov_image.h"
@@ -13,10 +14,10 @@
 
 namespace render {
 
-enum class Backend { Cpu, Embree, Cuda, Auto };
+enum class Backend { Cpu, Embree, Cuda, Auto, Povray };
 
-// "cpu", "embree", "cuda" or "auto" (CUDA when a GPU is usable, else the CPU); throws
-// std::invalid_argument.
+// "cpu", "embree", "cuda", "auto" (CUDA when a GPU is usable, else the CPU) or "povray";
+// throws std::invalid_argument.
 Backend parse_backend(const std::string& name);
 const char* backend_name(Backend b);
 
@@ -45,7 +46,8 @@ struct Outcome {
 };
 
 // A scene the chosen backend cannot render (an analytic reference given a smooth blend, or a
-// scene over the marcher's capacities); the message names the node.
+// scene over the marcher's capacities); the message names the node. Also POV-Ray missing,
+// failing or timing out (the message starts with "povray").
 struct Unsupported : std::runtime_error {
     using std::runtime_error::runtime_error;
 };

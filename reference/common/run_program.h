@@ -1,0 +1,34 @@
+// Runs an external program (the POV-Ray and Blender references) under a time limit, in a
+// chosen working directory, and captures its combined stdout and stderr.
+//
+// reference/ may not use experiments/ (experiments/speedup/run_process.h does the same job
+// there), so this is its own small helper. The child runs as `timeout -k 5 LIMIT argv...`
+// (coreutils): a hung program is sent SIGTERM at the limit and SIGKILL 5 s later, never
+// waited for forever. Arguments are quoted for the shell, so paths with spaces are safe.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace reference {
+
+struct ProgramResult {
+    int status = -1;        // exit status; -1 when it did not exit normally
+    bool timed_out = false; // timeout(1) ended it (status 124, or 137 after SIGKILL)
+    std::string output;     // stdout and stderr together
+};
+
+// Runs argv[0] (a name looked up on PATH, or a path) with the other arguments in `workdir`
+// ("" = the current directory).
+ProgramResult run_program(const std::vector<std::string>& argv, int timeout_s,
+                          const std::string& workdir = "");
+
+// The absolute path of an executable: `name` itself when it contains a '/', else its first
+// match on PATH; "" when there is none.
+std::string find_program(const std::string& name);
+
+// The last non-empty line of a program's output, without trailing whitespace ("" if none),
+// for one-line error messages.
+std::string last_line(const std::string& output);
+
+} // namespace reference
