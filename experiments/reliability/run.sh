@@ -68,11 +68,17 @@ for sig in INT TERM; do
   "$bin" render scenes/mandelbulb.json --width 1440 --height 720 --spp 16 --threads 1 \
     -o "$tmp/prev.png" >"$tmp/log" 2>&1 &
   pid=$!
-  sleep 1
+  # once marchlab has its handlers (SigCgt bit 1: SIGINT), as a user's Ctrl-C would find it
+  for _ in $(seq 600); do
+    m=$(awk '/^SigCgt/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+    [[ -n "$m" && $((0x$m & 2)) -ne 0 ]] && break
+    sleep 0.1
+  done
+  sleep 0.5
   kill -"$sig" "$pid"
   wait "$pid"; rc=$?
   left=$(ls "$tmp" | grep -c 'prev.png.tmp' || true)
-  row "SIG$sig one second into a render over an existing file" 1 \
+  row "SIG$sig half a second into a render over an existing file" 1 \
     "exit $rc: \`$(tail -1 "$tmp/log")\`; previous file $( [[ $(cat "$tmp/prev.png") == previous ]] && echo untouched || echo CHANGED), $left temporary files left"
 done
 

@@ -138,11 +138,17 @@ TEST_CASE("SIGINT or SIGTERM mid-render leaves the previous file untouched", "[f
     for (const char* sig : {"INT", "TERM"}) {
         const std::string out = tmp.file(std::string("previous-") + sig + ".png");
         std::ofstream(out) << "the previous result";
-        // A render of several seconds, signalled after one.
+        // A render of minutes, signalled once marchlab has its handlers (SigCgt shows SIGINT,
+        // bit 1), plus half a second: a background job of a non-interactive shell ignores
+        // SIGINT until then, and a loaded machine may take seconds to get there.
         const auto r = test::run_command(
             "( " + marchlab() +
             " render scenes/mandelbulb.json --width 1440 --height 720 --spp 16 --threads 1 -o " +
-            out + " & pid=$!; sleep 1; kill -" + sig + " $pid; wait $pid; echo \"rc=$?\" )");
+            out +
+            " & pid=$!; for i in $(seq 600); do m=$(awk '/^SigCgt/ {print $2}' /proc/$pid/status "
+            "2>/dev/null); [ -n \"$m\" ] && [ $((0x$m & 2)) -ne 0 ] && break; sleep 0.1; done; "
+            "sleep 0.5; kill -" +
+            sig + " $pid; wait $pid; echo \"rc=$?\" )");
         CAPTURE(sig, r.output);
         CHECK(r.output.find("rc=130") != std::string::npos);
         CHECK(r.output.find("interrupted: no output written") != std::string::npos);
