@@ -7,7 +7,7 @@
 #include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/measure.h"
 #include "experiments/speedup/ncu_profile.h"
-#include "experiments/speedup/run_process.h"
+#include "reference/common/run_program.h"
 #include "experiments/speedup/speedup_table.h"
 #include "experiments/speedup/work_count.h"
 #include "marcher/compile.h"
@@ -105,7 +105,7 @@ void write_outputs(const speedup::Report& rep, const std::string& out, bool quie
     const std::string tmp_png =
         (fs::path(out) / ("speedup.tmp-" + std::to_string(::getpid()) + ".png")).string();
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const auto r = speedup::run_process({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
+    const auto r = reference::run_program({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
     if (r.status == 0 && fs::exists(tmp_png)) {
         fs::rename(tmp_png, png, ec);
         if (ec) notes.push_back("speedup.png: cannot rename into place (" + ec.message() + ")");
@@ -141,7 +141,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     const marcher::MarchParams mp = a.march.params();
 
     const speedup::GpuDevice gpu = speedup::probe_gpu();
-    const std::string ncu = a.no_ncu ? "" : speedup::find_on_path("ncu");
+    const std::string ncu = a.no_ncu ? "" : reference::find_program("ncu");
     const int threads = int(std::thread::hardware_concurrency());
 
     speedup::Report rep;

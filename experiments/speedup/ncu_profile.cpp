@@ -1,6 +1,6 @@
 #include "experiments/speedup/ncu_profile.h"
 
-#include "experiments/speedup/run_process.h"
+#include "reference/common/run_program.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -110,7 +110,7 @@ NcuMetrics profile_render(const std::string& ncu, const std::string& marchlab_bi
                                      marchlab_binary,
                                      "render"};
     argv.insert(argv.end(), render_args.begin(), render_args.end());
-    const ProcessResult r = run_process(argv, timeout_s);
+    const reference::ProgramResult r = reference::run_program(argv, timeout_s);
     if (r.timed_out) {
         NcuMetrics m;
         m.error = "ncu timed out after " + std::to_string(timeout_s) + " s";

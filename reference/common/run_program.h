@@ -1,8 +1,8 @@
-// Runs an external program (the POV-Ray and Blender references) under a time limit, in a
+// Runs an external program (the POV-Ray and Blender references, ncu) under a time limit, in a
 // chosen working directory, and captures its combined stdout and stderr.
 //
-// reference/ may not use experiments/ (experiments/speedup/run_process.h does the same job
-// there), so this is its own small helper. The child runs as `timeout -k 5 LIMIT argv...`
+// It lives in reference/, which may not use experiments/; experiments/ (marchlab speedup's ncu
+// and plot runs) uses it from here. The child runs as `timeout -k 5 LIMIT argv...`
 // (coreutils): a hung program is sent SIGTERM at the limit and SIGKILL 5 s later, never
 // waited for forever. Arguments are quoted for the shell, so paths with spaces are safe.
 #pragma once
