@@ -7,10 +7,10 @@
 #include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/measure.h"
 #include "experiments/speedup/ncu_profile.h"
-#include "reference/common/run_program.h"
 #include "experiments/speedup/speedup_table.h"
 #include "experiments/speedup/work_count.h"
 #include "marcher/compile.h"
+#include "reference/common/run_program.h"
 #include "scenes/loader.h"
 
 #include <algorithm>
