@@ -43,6 +43,9 @@ analytic="scenes/spheres.json scenes/primitives.json scenes/csg.json scenes/boxe
   --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
 ./build/marchlab validate $analytic --width 512 --height 512 --preset paper --out results/validation/paper
 bash experiments/validate/epsilon_sweep.sh build 256
+# The same scenes against POV-Ray's own trace() distances and shading (reference/povray/).
+./build/marchlab validate $analytic --width 256 --height 256 --preset precise --reference povray \
+  --out results/validation/povray
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md

@@ -88,7 +88,19 @@ row "\`--backend cuda\` on a machine without a usable GPU" 1 "exit $rc: \`${r//$
 r=$("$bin" render scenes/spheres.json --width 64 --height 64 --backend auto -o "$tmp/c.png" 2>&1); rc=$?
 row "\`--backend auto\` on a machine without a usable GPU" 1 "exit $rc: \`${r//$'\n'/ }\`"
 
-# 6. The fuzzer, if the sanitizer build has it.
+# 6. The POV-Ray reference missing, or failing (a stand-in that exits 2). Hangs are ended by
+#    its time limit (600 s; tests/reference/render_povray_test.cpp checks a 1 s one).
+r=$(env PATH=/nonexistent "$bin" render scenes/spheres.json --width 32 --height 32 --backend povray \
+  -o "$tmp/p.png" 2>&1); rc=$?
+row "\`--backend povray\` with no povray on PATH" 1 "exit $rc: \`${r//$'\n'/ }\`"
+mkdir -p "$tmp/fake"
+printf '#!/bin/sh\necho "Parse Error: something went wrong" >&2\nexit 2\n' > "$tmp/fake/povray"
+chmod +x "$tmp/fake/povray"
+r=$(env PATH="$tmp/fake:$PATH" "$bin" render scenes/spheres.json --width 32 --height 32 \
+  --backend povray -o "$tmp/p.png" 2>&1); rc=$?
+row "\`--backend povray\` with a povray that fails (exit 2)" 1 "exit $rc: \`${r//$'\n'/ }\`"
+
+# 7. The fuzzer, if the sanitizer build has it.
 fuzz="$asan/tests/fuzz/scene_fuzzer"
 if [[ -x "$fuzz" ]]; then
   mkdir -p "$tmp/corpus"
