@@ -1,16 +1,14 @@
 #include "experiments/speedup/speedup_table.h"
 
+#include "experiments/common/format.h"
+
 #include <cstdio>
 #include <sstream>
 
 namespace speedup {
 namespace {
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using text_file::fmt;
 
 std::string block_name(const GpuRow& g) {
     return std::to_string(g.block_x) + "x" + std::to_string(g.block_y);

@@ -1,5 +1,6 @@
 #include "experiments/validate/report.h"
 
+#include "experiments/common/format.h"
 #include "experiments/common/text_file.h"
 
 #include <cstdio>
@@ -9,11 +10,7 @@
 namespace validate {
 namespace {
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+using text_file::fmt;
 
 } // namespace
 
