@@ -25,20 +25,11 @@ constexpr int kDisplacedBound = 9;
 // The displaced leaves' shared prologue: |p| 6, len - (r + reach) > reach 3.
 constexpr int kDisplacedPrologue = kLength3 + 3;
 
-// marcher/ is gaining translate-only leaves (local = p - origin, 3 subs) and Op::Bound guards;
-// the count follows whichever this build's Program has, detected at compile time so that the
-// file builds against both. A guard is counted as its test, 12 (p - centre 3, length 6,
-// - radius 1, max 1, compare 1), with the guarded subtree counted in full: an upper bound.
-template <class I>
-int transform_flops(const I& in) {
-    if constexpr (requires { in.translate_only; })
-        if (in.translate_only) return 3;
-    return kTransform;
-}
-template <class O>
-bool is_bound_guard(O op) {
-    if constexpr (requires { O::Bound; }) return op == O::Bound;
-    return false;
+// A translate-only leaf's frame change is local = p - origin, 3 subs. A Bound guard is counted
+// as its test, 12 (p - centre 3, length 6, - radius 1, max 1, compare 1), with the guarded
+// subtree counted in full: an upper bound.
+int transform_flops(const marcher::Instr& in) {
+    return in.translate_only ? 3 : kTransform;
 }
 constexpr int kBoundGuard = 12;
 
@@ -100,7 +91,7 @@ int leaf_flops(const marcher::Instr& in) {
 int flops_per_instruction(const marcher::Instr& in) {
     using marcher::Op;
     if (marcher::is_leaf(in.op)) return transform_flops(in) + leaf_flops(in) + kRescale;
-    if (is_bound_guard(in.op)) return kBoundGuard;
+    if (in.op == Op::Bound) return kBoundGuard;
     switch (in.op) {
     case Op::Union:        // a <= b ? a : b, a min
     case Op::Intersection: // a max
