@@ -55,23 +55,33 @@ struct RefValue {
     dvec3 grad;
 };
 
+// Corner c = (c & 1, c >> 1 & 1, c >> 2 & 1) of the cell at position f: its weight W_c(f) (the
+// product of fades), the weight's gradient and the offset f - c.
+struct Corner {
+    double W;
+    dvec3 gradW, r;
+};
+Corner corner(int c, dvec3 f) {
+    const int ci[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+    double w[3], dw[3];
+    for (int a = 0; a < 3; ++a) {
+        w[a] = ci[a] ? fade(f[a]) : 1.0 - fade(f[a]);
+        dw[a] = ci[a] ? dfade(f[a]) : -dfade(f[a]);
+    }
+    return {w[0] * w[1] * w[2],
+            dvec3(dw[0] * w[1] * w[2], w[0] * dw[1] * w[2], w[0] * w[1] * dw[2]),
+            f - dvec3(ci[0], ci[1], ci[2])};
+}
+
 // Noise and analytic gradient at cell position f in [0, 1)^3 for corner gradients g[c]
 // (corner c = (c & 1, c >> 1 & 1, c >> 2 & 1)), from n = sum_c W_c(f) g_c . (f - c).
 RefValue cell_ref(const int (&g)[8][3], dvec3 f) {
     RefValue out{0.0, dvec3(0.0)};
     for (int c = 0; c < 8; ++c) {
-        const int ci[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-        double w[3], dw[3], r[3];
-        for (int a = 0; a < 3; ++a) {
-            w[a] = ci[a] ? fade(f[a]) : 1.0 - fade(f[a]);
-            dw[a] = ci[a] ? dfade(f[a]) : -dfade(f[a]);
-            r[a] = f[a] - ci[a];
-        }
-        const double W = w[0] * w[1] * w[2];
-        const dvec3 gradW(dw[0] * w[1] * w[2], w[0] * dw[1] * w[2], w[0] * w[1] * dw[2]);
-        const double d = g[c][0] * r[0] + g[c][1] * r[1] + g[c][2] * r[2];
-        out.n += W * d;
-        out.grad += W * dvec3(g[c][0], g[c][1], g[c][2]) + d * gradW;
+        const Corner k = corner(c, f);
+        const double d = g[c][0] * k.r[0] + g[c][1] * k.r[1] + g[c][2] * k.r[2];
+        out.n += k.W * d;
+        out.grad += k.W * dvec3(g[c][0], g[c][1], g[c][2]) + d * k.gradW;
     }
     return out;
 }
@@ -100,17 +110,9 @@ double top2(double a, double b, double c) {
 double worst_directional(dvec3 f, dvec3 u) {
     double total = 0.0;
     for (int c = 0; c < 8; ++c) {
-        const int ci[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-        double w[3], dw[3], r[3];
-        for (int a = 0; a < 3; ++a) {
-            w[a] = ci[a] ? fade(f[a]) : 1.0 - fade(f[a]);
-            dw[a] = ci[a] ? dfade(f[a]) : -dfade(f[a]);
-            r[a] = f[a] - ci[a];
-        }
-        const double W = w[0] * w[1] * w[2];
-        const double gu =
-            dw[0] * w[1] * w[2] * u.x + w[0] * dw[1] * w[2] * u.y + w[0] * w[1] * dw[2] * u.z;
-        total += top2(W * u.x + gu * r[0], W * u.y + gu * r[1], W * u.z + gu * r[2]);
+        const Corner k = corner(c, f);
+        const double gu = k.gradW.x * u.x + k.gradW.y * u.y + k.gradW.z * u.z;
+        total += top2(k.W * u.x + gu * k.r[0], k.W * u.y + gu * k.r[1], k.W * u.z + gu * k.r[2]);
     }
     return total;
 }
