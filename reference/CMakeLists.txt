@@ -10,6 +10,7 @@ add_library(marchlab_reference STATIC
   embree/tracer.cpp
   embree/render_embree.cpp
   common/run_program.cpp
+  common/work_dir.cpp
   povray/sdl_writer.cpp
   povray/povray_runner.cpp
   povray/render_povray.cpp)

@@ -7,10 +7,18 @@
 // waited for forever. Arguments are quoted for the shell, so paths with spaces are safe.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace reference {
+
+// An external program (POV-Ray, Blender) was missing, failed, timed out or left unreadable
+// results; the message starts with the program's name.
+class ToolError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 struct ProgramResult {
     int status = -1;        // exit status; -1 when it did not exit normally

@@ -7,16 +7,14 @@
 // scene write its trace file there.
 #pragma once
 
-#include <stdexcept>
+#include "reference/common/run_program.h"
+
 #include <string>
 
 namespace reference::povray {
 
 // POV-Ray could not be run or failed; the message starts with "povray".
-class PovrayError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using PovrayError = ToolError;
 
 struct RunnerOptions {
     std::string binary = "povray"; // a name on PATH or a path (tests name fakes here)

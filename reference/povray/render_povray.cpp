@@ -1,9 +1,9 @@
 #include "reference/povray/render_povray.h"
 
 #include "reference/common/view.h"
+#include "reference/common/work_dir.h"
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,34 +14,6 @@ namespace {
 constexpr float kMissDepth = 1e10f; // as the marcher writes it
 
 namespace fs = std::filesystem;
-
-// A fresh folder under the system's temporary directory, removed on destruction unless kept.
-class WorkDir {
-public:
-    explicit WorkDir(const std::string& keep) : keep_(!keep.empty()) {
-        if (keep_) {
-            path_ = keep;
-            fs::create_directories(path_);
-            return;
-        }
-        std::string tmpl = (fs::temp_directory_path() / "marchlab-povray-XXXXXX").string();
-        if (!::mkdtemp(tmpl.data()))
-            throw PovrayError("povray: cannot create a temporary folder in " +
-                              fs::temp_directory_path().string());
-        path_ = tmpl;
-    }
-    ~WorkDir() {
-        std::error_code ec;
-        if (!keep_) fs::remove_all(path_, ec);
-    }
-    WorkDir(const WorkDir&) = delete;
-    WorkDir& operator=(const WorkDir&) = delete;
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-    bool keep_;
-};
 
 struct TraceHit {
     int id = -1;
@@ -76,12 +48,8 @@ PovrayRenderStats render_povray(const scene::Scene& s, image::AovImage& out,
     const int w = s.image.width, h = s.image.height;
     const std::string sdl = to_sdl(s, {.trace_file = out.has_aovs() ? "trace.txt" : ""});
 
-    const WorkDir dir(opt.keep_dir);
-    {
-        std::ofstream f(dir.path() / "scene.pov");
-        f << sdl;
-        if (!f) throw PovrayError("povray: cannot write " + (dir.path() / "scene.pov").string());
-    }
+    const WorkDir dir("povray", opt.keep_dir);
+    dir.write("scene.pov", sdl);
     PovrayRenderStats st;
     st.log = run_povray({.workdir = dir.path().string(),
                          .scene_file = "scene.pov",
