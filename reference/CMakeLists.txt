@@ -5,6 +5,7 @@ find_package(embree 3 REQUIRED)
 
 add_library(marchlab_reference STATIC
   common/view.cpp
+  common/similarity.cpp
   embree/interval.cpp
   embree/solid.cpp
   embree/tracer.cpp

@@ -31,6 +31,12 @@ public:
     glm::dvec3 shade(const scene::Material& m, glm::dvec3 n, glm::dvec3 dir) const;
     glm::dvec3 background(glm::dvec3 dir) const;
 
+    // The camera frame: eye, u right, v up, w backward (the view direction is -w), unit.
+    glm::dvec3 origin() const { return origin_; }
+    glm::dvec3 u() const { return u_; }
+    glm::dvec3 v() const { return v_; }
+    glm::dvec3 w() const { return w_; }
+
     int width() const { return width_; }
     int height() const { return height_; }
     int spp() const { return spp_; }

@@ -5,6 +5,7 @@
 // marcher's SDFs.
 #pragma once
 
+#include "reference/common/similarity.h"
 #include "reference/embree/interval.h"
 #include "scenes/scene_desc.h"
 
@@ -14,20 +15,6 @@
 #include <vector>
 
 namespace reference {
-
-// world = translate + rotate * scale * local
-struct SimilarityD {
-    glm::dmat3 rotate{1.0};
-    glm::dvec3 translate{0.0};
-    double scale = 1.0;
-
-    glm::dvec3 to_world(glm::dvec3 p) const { return translate + rotate * (scale * p); }
-    glm::dvec3 to_local(glm::dvec3 p) const {
-        return glm::transpose(rotate) * (p - translate) / scale;
-    }
-    glm::dvec3 dir_to_local(glm::dvec3 d) const { return glm::transpose(rotate) * d / scale; }
-    SimilarityD then(const scene::Transform& child) const; // this o child
-};
 
 struct Solid {
     enum class Kind { Mesh, Sphere, CappedCylinder, InfiniteCylinder, HalfSpace } kind = Kind::Mesh;
