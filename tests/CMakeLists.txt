@@ -45,6 +45,7 @@ marchlab_test(reference_tests
   reference/tracer_test.cpp
   reference/run_program_test.cpp
   reference/sdl_writer_test.cpp
+  reference/povray_isosurface_test.cpp
   reference/render_povray_test.cpp)
 
 # The scene fuzzer's bounded run (clang sanitizer build only).

@@ -46,7 +46,8 @@ PovrayRenderStats render_povray(const scene::Scene& s, image::AovImage& out,
                                 const PovrayOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
     const int w = s.image.width, h = s.image.height;
-    const std::string sdl = to_sdl(s, {.trace_file = out.has_aovs() ? "trace.txt" : ""});
+    const std::string sdl =
+        to_sdl(s, {.trace_file = out.has_aovs() ? "trace.txt" : "", .geometry = opt.geometry});
 
     const WorkDir dir("povray", opt.keep_dir);
     dir.write("scene.pov", sdl);

@@ -25,6 +25,7 @@ struct PovrayOptions {
     RunnerOptions runner;
     double max_distance = std::numeric_limits<double>::infinity();
     std::string keep_dir; // non-empty: work there and keep the files (scene.pov, ...)
+    SdlOptions::Geometry geometry = SdlOptions::Geometry::Analytic; // sdl_writer.h
 };
 
 struct PovrayRenderStats {

@@ -17,14 +17,50 @@
 // x right + y up, which is then marchlab's ray exactly: no mirror, no handedness flip.
 // tests/reference/render_povray_test.cpp checks this on an off-centre sphere against Embree.
 //
-// Geometry is exact: sphere, box, capped cylinder (`cylinder`), infinite cylinder (`quadric`
-// x^2 + z^2 - r^2), plane (`plane { n, offset }`, whose inside dot(p, n) <= offset is the
-// scene's solid), triangular prism and pyramid (intersections of their face planes); CSG
-// natively (difference is first minus the rest, as in the scene format); transforms as
-// `scale s rotate <x, y, z> translate t` (POV-Ray rotates about x, then y, then z, as the
-// scene does). Smooth blends with k > 0, displaced spheres, the Mandelbulb, cloud materials
-// and the normals material have no POV-Ray equivalent here and are refused (Unsupported,
-// naming the node path).
+// Geometry, analytic (SdlOptions::Geometry::Analytic, the default): sphere, box, capped
+// cylinder (`cylinder`), infinite cylinder (`quadric` x^2 + z^2 - r^2), plane (`plane { n,
+// offset }`, whose inside dot(p, n) <= offset is the scene's solid), triangular prism and
+// pyramid (intersections of their face planes); CSG natively (difference is first minus the
+// rest, as in the scene format); transforms as `scale s rotate <x, y, z> translate t` (POV-Ray
+// rotates about x, then y, then z, as the scene does). A top-level surface whose subtree holds
+// a smooth blend with k > 0 or a perturbed sphere has no exact form and becomes one
+// `isosurface`; Geometry::Isosurface writes every top-level surface so, to check the function
+// translation against the exact objects.
+//
+// Isosurfaces. The function is the scene's SDF, written in SDL from scenes/scene_desc.h's
+// closed forms (nothing comes from marcher/, which it judges; the formulas are the marcher's
+// exact SDFs, so that smooth blends of them agree with it value for value):
+//
+//   - one declared function per node, `ML_F<surface>_<k> = function(x, y, z)`, in the node's
+//     own frame, children before parents; a parent calls a child as s F(R^T (p - t) / s),
+//     the coordinates written as affine forms of x, y, z (world = T Rz Ry Rx S local);
+//   - leaves through shared helpers (`ML_Box`, `ML_Extrude`, `ML_Tri`, `ML_Pyr`, ...) declared
+//     once: exact box, capped and infinite cylinder, plane, prism and pyramid (Inigo Quilez's
+//     folds, as the marcher's), sphere, and the perturbed sphere d = |p| - r + A sin(phase +
+//     f x) sin(phase + f y) sin(phase + f z) as the value the marcher gives it (scenes/
+//     README.md): d / L with L = 1 + |A f| near the shell, |p| - (r + |A|) beyond 2|A| of
+//     it, clamped in between (marcher/sdf_procedural.h's displaced_bound); the zero set is
+//     d's, and inside a smooth blend the values are the marcher's;
+//   - n-ary nodes as left folds, as the marcher's program evaluates them: min / max(a, -b, ..)
+//     for hard CSG, ML_SMin(a, b, k) = min(a, b) - max(k - |a - b|, 0)^2 / (4k) for smooth
+//     union, ML_SMax(a, b, k) = -smin(-a, -b) for smooth intersection, and ML_SMax(a, -b, k)
+//     for smooth difference (marcher/csg.h's polynomial smooth min).
+//
+// `threshold 0`. `max_gradient 1`, a true bound: every leaf function is 1-Lipschitz (exact
+// SDFs; the perturbed sphere's d / L, since |grad of the sine product| <= f), and min, max,
+// the smooth min (its gradient a convex combination of its operands') and similarities keep
+// that. (Raw d would need 1 + |A f|; 1 + sqrt(3) |A f| is looser still.) POV-Ray halves the ray
+// interval until it is shorter than `accuracy`, 1e-7 of the scene's extent (the diagonal of
+// the bounded surfaces' box), which keeps depths to about 1e-7 of it. `contained_by` is a box
+// of {f <= 0}, derived from the tree (leaves exact, a smooth union grows its operands by k/4
+// since smin >= min - k/4, a smooth intersection or difference stays inside the hard one),
+// grown by 1e-3 of the extent. Unbounded solids (planes, infinite cylinders) are clipped by a
+// cube around the camera of half side max(1000, 10 x the farthest bounded corner): every hit
+// within 1000 of the camera (ten times the precise preset's t_max) is kept. An isosurface has
+// one texture, so a subtree whose leaves carry two materials is refused, naming the leaf.
+//
+// Refused (Unsupported, naming the node path): the Perlin sphere and the Mandelbulb (neither
+// an exact object nor an isosurface function here), cloud materials and the normals material.
 //
 // Shading. Per material: pigment kd; finish { diffuse 1, ambient ka la A / kd (A the scene's
 // ambient colour, so that POV-Ray's pigment x ambient gives ka la A), phong = mean of ks,
@@ -63,9 +99,15 @@ public:
 };
 
 struct SdlOptions {
+    // Analytic: exact objects, and an isosurface for each top-level surface that has no exact
+    // form (smooth blends, perturbed spheres). Isosurface: every top-level surface as an
+    // isosurface, which checks the function translation against the exact objects.
+    enum class Geometry { Analytic, Isosurface };
+
     // File the trace() loop writes, relative to POV-Ray's working directory (which its I/O
     // security permits); empty: no loop, the scene alone.
     std::string trace_file = "trace.txt";
+    Geometry geometry = Geometry::Analytic;
 };
 
 // Writes the whole scene (camera and image size from `s`). Throws Unsupported.

@@ -169,18 +169,20 @@ TEST_CASE("sdl materials, lights and backgrounds", "[povray][sdl]") {
     CHECK_THAT(c, Contains("background { rgb <0, 0.5, 1> }"));
 }
 
-TEST_CASE("sdl refuses what POV-Ray cannot express exactly, naming the node", "[povray][sdl]") {
+TEST_CASE("sdl refuses what POV-Ray cannot express, naming the node", "[povray][sdl]") {
     const auto refused = [](const std::string& surfaces, const std::string& what) {
         CAPTURE(surfaces);
         CHECK_THROWS_MATCHES(sdl(surfaces), Unsupported, Catch::Matchers::Message(what));
     };
-    refused(R"([{"type": "sphere", "radius": 1, "material": "white"},
+    // Smooth blends and the perturbed sphere have no exact form: they become isosurfaces
+    // (povray_isosurface_test.cpp), while the exact surface beside them stays exact.
+    const std::string blend = sdl(R"([{"type": "sphere", "radius": 1, "material": "white"},
                 {"type": "smooth_union", "k": 0.2, "material": "white", "children": [
-                  {"type": "sphere", "radius": 1}, {"type": "sphere", "radius": 1}]}])",
-            "surfaces[1]: smooth_union with k > 0 has no exact POV-Ray form");
-    refused(R"([{"type": "union", "material": "white", "children": [
-                  {"type": "perturbed_sphere", "radius": 1}]}])",
-            "surfaces[0].children[0]: perturbed_sphere has no analytic POV-Ray form");
+                  {"type": "sphere", "radius": 1}, {"type": "sphere", "radius": 1}]}])");
+    CHECK_THAT(blend, Contains("isosurface {") && Contains("sphere { <0, 0, 0>, 1"));
+    CHECK_THAT(sdl(R"([{"type": "union", "material": "white", "children": [
+                  {"type": "perturbed_sphere", "radius": 1}]}])"),
+               Contains("isosurface {"));
     refused(R"([{"type": "mandelbulb", "material": "white"}])",
             "surfaces[0]: mandelbulb has no analytic POV-Ray form");
     refused(R"([{"type": "sphere", "radius": 1, "material": "n"}])",
