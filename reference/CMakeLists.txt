@@ -1,7 +1,14 @@
 # Independent reference renderers. They read scenes/ and write experiments/image/, and never
-# include marcher/. POV-Ray is an external program (`povray`, found on PATH at run time), so
-# its exporter and runner need nothing at build time.
+# include marcher/. POV-Ray and Blender are external programs (`povray`, `blender`, found on
+# PATH at run time), so their exporters and runners need nothing at build time.
 find_package(embree 3 REQUIRED)
+
+# Blender's scene builder is built into marchlab as a string, so the binary works from any
+# folder; editing the script re-runs this.
+file(READ blender/build_scene.py BUILD_SCENE_PY)
+configure_file(blender/build_scene_py.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/reference/blender/build_scene_py.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS blender/build_scene.py)
 
 add_library(marchlab_reference STATIC
   common/view.cpp
@@ -14,6 +21,10 @@ add_library(marchlab_reference STATIC
   common/work_dir.cpp
   povray/sdl_writer.cpp
   povray/povray_runner.cpp
-  povray/render_povray.cpp)
-target_include_directories(marchlab_reference PUBLIC ${PROJECT_SOURCE_DIR})
+  povray/render_povray.cpp
+  blender/scene_export.cpp
+  blender/blender_runner.cpp
+  blender/render_blender.cpp)
+target_include_directories(marchlab_reference PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(marchlab_reference PUBLIC marchlab_scenes marchlab_image glm::glm TBB::tbb embree)

@@ -46,7 +46,9 @@ marchlab_test(reference_tests
   reference/run_program_test.cpp
   reference/sdl_writer_test.cpp
   reference/povray_isosurface_test.cpp
-  reference/render_povray_test.cpp)
+  reference/render_povray_test.cpp
+  reference/scene_export_test.cpp
+  reference/render_blender_test.cpp)
 
 # The scene fuzzer's bounded run (clang sanitizer build only).
 if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")

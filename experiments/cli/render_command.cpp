@@ -87,7 +87,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         {"spp", desc.image.spp}, {"seed", desc.image.seed},   {"backend", a.backend},
         {"threads", threads}};
     params["backend_used"] = render::backend_name(result.used);
-    if (result.used != render::Backend::Embree && result.used != render::Backend::Povray) {
+    if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda) {
         params["preset"] = a.march.preset;
         params["march"] = run_info::to_json(req.march);
     }
@@ -147,9 +147,11 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
     cmd->add_option("--backend", args->backend,
                     "Renderer: cpu (the marcher on the CPU), cuda (the marcher on the GPU), auto "
                     "(cuda when a GPU is usable, else cpu, saying so), embree (the exact "
-                    "analytic reference) or povray (POV-Ray 3.7, run as the povray program); "
-                    "the references render analytic scenes only, march options do not apply")
-        ->check(CLI::IsMember({"cpu", "cuda", "auto", "embree", "povray"}))
+                    "analytic reference), povray (POV-Ray 3.7, run as the povray program) or "
+                    "blender (Blender 3.4's Cycles on tessellated meshes, run as the blender "
+                    "program); the references render analytic scenes only, march options do not "
+                    "apply")
+        ->check(CLI::IsMember({"cpu", "cuda", "auto", "embree", "povray", "blender"}))
         ->capture_default_str();
     cmd->add_option("--block", args->block, "CUDA thread block, WxH (the paper's best: 8x8)")
         ->capture_default_str();

@@ -3,6 +3,7 @@
 #include "experiments/render/resources.h"
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
+#include "reference/blender/render_blender.h"
 #include "reference/embree/render_embree.h"
 #include "reference/povray/render_povray.h"
 
@@ -18,6 +19,7 @@ Backend parse_backend(const std::string& name) {
     if (name == "cuda") return Backend::Cuda;
     if (name == "auto") return Backend::Auto;
     if (name == "povray") return Backend::Povray;
+    if (name == "blender") return Backend::Blender;
     throw std::invalid_argument("unknown backend \"" + name + "\"");
 }
 
@@ -31,6 +33,8 @@ const char* backend_name(Backend b) {
         return "cuda";
     case Backend::Povray:
         return "povray";
+    case Backend::Blender:
+        return "blender";
     default:
         return "auto";
     }
@@ -109,8 +113,29 @@ Outcome render_povray(const scene::Scene& s, const Request& req) {
         out.seconds = st.seconds, out.rays = st.rays;
     } catch (const reference::povray::Unsupported& e) {
         throw Unsupported(s.source + ": " + e.what() +
-                          " (the POV-Ray reference renders analytic scenes only)");
+                          " (the POV-Ray reference renders analytic scenes, smooth blends and "
+                          "perturbed spheres)");
     } catch (const reference::povray::PovrayError& e) {
+        throw Unsupported(s.source + ": " + e.what());
+    }
+    if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
+    return out;
+}
+
+Outcome render_blender(const scene::Scene& s, const Request& req) {
+    Outcome out;
+    out.used = Backend::Blender;
+    out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
+    reference::blender::BlenderOptions opt;
+    opt.runner.threads = req.threads;
+    opt.max_distance = req.max_distance;
+    try {
+        const auto st = reference::blender::render_blender(s, out.image, opt);
+        out.seconds = st.seconds, out.rays = st.rays, out.depth_bound = st.depth_bound;
+    } catch (const reference::blender::Unsupported& e) {
+        throw Unsupported(s.source + ": " + e.what() +
+                          " (the Blender reference renders analytic scenes only)");
+    } catch (const reference::ToolError& e) {
         throw Unsupported(s.source + ": " + e.what());
     }
     if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
@@ -158,6 +183,8 @@ Outcome render_scene(const scene::Scene& s, const Request& req) {
         return render_cuda(s, req);
     case Backend::Povray:
         return render_povray(s, req);
+    case Backend::Blender:
+        return render_blender(s, req);
     default: {
         std::string why;
         if (cuda_available(&why)) return render_cuda(s, req);

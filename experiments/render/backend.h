@@ -1,6 +1,5 @@
 // One entry point for every renderer the experiments compare: the marcher on the CPU or CUDA,
-// the Embree reference and the POV-Ray reference (later also Blender), each filling the same
-// AovImage.
+// and the Embree, POV-Ray and Blender references, each filling the same AovImage.
 #pragma once
 
 #include "experiments/image/aov_image.h"
@@ -11,13 +10,14 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace render {
 
-enum class Backend { Cpu, Embree, Cuda, Auto, Povray };
+enum class Backend { Cpu, Embree, Cuda, Auto, Povray, Blender };
 
-// "cpu", "embree", "cuda", "auto" (CUDA when a GPU is usable, else the CPU) or "povray";
-// throws std::invalid_argument.
+// "cpu", "embree", "cuda", "auto" (CUDA when a GPU is usable, else the CPU), "povray" or
+// "blender"; throws std::invalid_argument.
 Backend parse_backend(const std::string& name);
 const char* backend_name(Backend b);
 
@@ -40,14 +40,15 @@ struct Outcome {
     double mean_steps = 0.0; // marcher only
     int max_steps = 0;
     bool cancelled = false;
-    Backend used = Backend::Cpu; // what actually rendered (Auto resolves to Cuda or Cpu)
-    std::string note;            // e.g. why Auto fell back to the CPU
-    double kernel_ms = 0.0;      // CUDA: the render kernel alone
+    Backend used = Backend::Cpu;    // what actually rendered (Auto resolves to Cuda or Cpu)
+    std::string note;               // e.g. why Auto fell back to the CPU
+    double kernel_ms = 0.0;         // CUDA: the render kernel alone
+    std::vector<float> depth_bound; // Blender: per pixel, the depth error tessellation explains
 };
 
 // A scene the chosen backend cannot render (an analytic reference given a smooth blend, or a
-// scene over the marcher's capacities); the message names the node. Also POV-Ray missing,
-// failing or timing out (the message starts with "povray").
+// scene over the marcher's capacities); the message names the node. Also POV-Ray or Blender
+// missing, failing or timing out (the message starts with "povray" or "blender").
 struct Unsupported : std::runtime_error {
     using std::runtime_error::runtime_error;
 };

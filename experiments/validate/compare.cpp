@@ -1,6 +1,6 @@
 #include "experiments/validate/compare.h"
 
-#include "reference/embree/solid.h"
+#include "reference/common/similarity.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -32,16 +32,22 @@ nlohmann::json Comparison::to_json() const {
             {"dz", j(dz)},
             {"dz_relative", j(dz_relative)},
             {"normal_deg", j(normal_deg)},
-            {"psnr_db", psnr}};
+            {"psnr_db", psnr},
+            {"within_bound_percent",
+             within_bound_percent ? nlohmann::json(*within_bound_percent) : nlohmann::json()},
+            {"bound_relative", within_bound_percent ? j(bound_relative) : nlohmann::json()}};
 }
 
-Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent) {
-    if (a.width != b.width || a.height != b.height || !a.has_aovs() || !b.has_aovs())
+Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
+                   const std::vector<float>& b_depth_bound) {
+    if (a.width != b.width || a.height != b.height || !a.has_aovs() || !b.has_aovs() ||
+        !(b_depth_bound.empty() || b_depth_bound.size() == b.pixels()))
         throw std::invalid_argument("compare: images differ in size or lack AOVs");
     Comparison c;
     c.pixels = (long long)a.pixels();
     c.extent = extent;
-    std::vector<double> dz, rel, ang;
+    std::vector<double> dz, rel, ang, bound;
+    long long within = 0;
     for (size_t i = 0; i < a.pixels(); ++i) {
         const bool ha = a.mask[i] > 0.5f, hb = b.mask[i] > 0.5f;
         if (ha != hb) {
@@ -53,6 +59,10 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         const double d = std::abs(double(a.z[i]) - double(b.z[i]));
         dz.push_back(d);
         rel.push_back(d / extent);
+        if (!b_depth_bound.empty()) {
+            within += d <= double(b_depth_bound[i]);
+            bound.push_back(double(b_depth_bound[i]) / extent);
+        }
         const glm::dvec3 na(a.normal[3 * i], a.normal[3 * i + 1], a.normal[3 * i + 2]);
         const glm::dvec3 nb(b.normal[3 * i], b.normal[3 * i + 1], b.normal[3 * i + 2]);
         const double la = glm::length(na), lb = glm::length(nb);
@@ -61,6 +71,10 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         ang.push_back(std::acos(cosine) * 180.0 / M_PI);
     }
     c.dz = spread(dz), c.dz_relative = spread(rel), c.normal_deg = spread(ang);
+    if (!b_depth_bound.empty()) {
+        c.within_bound_percent = c.both ? 100.0 * double(within) / double(c.both) : 100.0;
+        c.bound_relative = spread(bound);
+    }
 
     const OIIO::ImageSpec spec(a.width, a.height, 3, OIIO::TypeDesc::FLOAT);
     const OIIO::ImageBuf ia(spec, const_cast<float*>(a.rgb.data()));

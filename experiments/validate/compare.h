@@ -1,5 +1,7 @@
 // Per-pixel comparison of two renders of one scene (each with AOVs, pixel-centre rays): where
 // only one hits, how far apart their depths and normals are where both hit, and colour PSNR.
+// When b is a tessellated renderer (Blender), also how many common hits lie within the depth
+// error its tessellation explains.
 #pragma once
 
 #include "experiments/image/aov_image.h"
@@ -7,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <vector>
 
 namespace validate {
@@ -27,6 +30,9 @@ struct Comparison {
     Spread dz_relative;               // dz / extent
     Spread normal_deg;                // angle between the normals over common hits, degrees
     double psnr = 0.0;                // colour, over all pixels, in dB (OpenImageIO's)
+    // b tessellated: % of common hits with |dZ| within b's depth bound, and that bound / extent.
+    std::optional<double> within_bound_percent;
+    Spread bound_relative;
 
     double mask_disagreement_percent() const {
         return pixels ? 100.0 * double(only_a + only_b) / double(pixels) : 0.0;
@@ -34,8 +40,10 @@ struct Comparison {
     nlohmann::json to_json() const;
 };
 
-// a and b: same size, both with AOVs. Throws std::invalid_argument otherwise.
-Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent);
+// a and b: same size, both with AOVs; b_depth_bound: empty, or per pixel the depth error that
+// b's tessellation explains (render::Outcome::depth_bound). Throws std::invalid_argument.
+Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
+                   const std::vector<float>& b_depth_bound = {});
 
 // The scene's size: the diagonal of the world bounding box of its bounded primitives (planes
 // and infinite cylinders left out); 1 when it has none.
