@@ -43,9 +43,17 @@ analytic="scenes/spheres.json scenes/primitives.json scenes/csg.json scenes/boxe
   --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
 ./build/marchlab validate $analytic --width 512 --height 512 --preset paper --out results/validation/paper
 bash experiments/validate/epsilon_sweep.sh build 256
-# The same scenes against POV-Ray's own trace() distances and shading (reference/povray/).
+# The same scenes against POV-Ray's own trace() distances and shading (reference/povray/), and
+# all four renderers pairwise, Blender's meshes judged by their tessellation bound
+# (reference/blender/); then POV-Ray's isosurfaces where no exact form exists.
 ./build/marchlab validate $analytic --width 256 --height 256 --preset precise --reference povray \
   --out results/validation/povray
+./build/marchlab validate $analytic --width 256 --height 256 --preset precise \
+  --references embree,povray,blender --out results/validation/four_way \
+  --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
+./build/marchlab validate scenes/smooth.json tests/data/perturbed.json --width 256 --height 256 \
+  --preset precise --references povray --out results/validation/isosurface \
+  --max-mask-percent 0.1 --max-dz-p99 1e-4
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md

@@ -38,7 +38,8 @@ marchlab_test(experiments_tests
   experiments/sdfcheck_test.cpp
   experiments/speedup_test.cpp
   experiments/regress_test.cpp
-  experiments/hardening_test.cpp)
+  experiments/hardening_test.cpp
+  experiments/convention_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
 marchlab_test(reference_tests
   reference/interval_test.cpp
@@ -80,6 +81,17 @@ add_test(NAME validate_canonical_scenes_precise
                  scenes/boxes.json --width 512 --height 512 --preset precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-precise
                  --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
+# depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
+# >= 99.5 % for every pair). Small images: Blender's start-up and Booleans dominate.
+add_test(NAME validate_four_renderers
+         COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
+                 scenes/boxes.json --width 128 --height 128 --preset precise
+                 --references embree,povray,blender
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/validation-four-way
+                 --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # Style: every C++ source is clang-formatted (.clang-format at the top).

@@ -23,9 +23,10 @@ import json, sys
 label, eps, min_step, path = sys.argv[1:]
 for s in json.load(open(path))["scenes"]:
     name = s["scene"].split("/")[-1].removesuffix(".json")
-    print(",".join(map(str, [label, eps, min_step, name, s["mean_steps"], s["mask_disagreement_percent"],
-                             s["dz"]["median"], s["dz"]["p99"], s["dz"]["max"], s["dz_relative"]["p99"],
-                             s["normal_deg"]["p99"]])))
+    p = s["pairs"][0]  # marcher / embree
+    print(",".join(map(str, [label, eps, min_step, name, s["mean_steps"], p["mask_disagreement_percent"],
+                             p["dz"]["median"], p["dz"]["p99"], p["dz"]["max"], p["dz_relative"]["p99"],
+                             p["normal_deg"]["p99"]])))
 PY
 }
 

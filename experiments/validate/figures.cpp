@@ -108,6 +108,18 @@ OIIO::ImageBuf contact_sheet(const std::vector<OIIO::ImageBuf>& panels,
     return sheet;
 }
 
+OIIO::ImageBuf stack(const std::vector<OIIO::ImageBuf>& rows) {
+    int w = 0, h = 0;
+    for (const auto& r : rows) w = std::max(w, r.spec().width), h += r.spec().height;
+    OIIO::ImageBuf out = blank(w, h);
+    int y = 0;
+    for (const auto& r : rows) {
+        OIIO::ImageBufAlgo::paste(out, 0, y, 0, 0, r);
+        y += r.spec().height;
+    }
+    return out;
+}
+
 void write_png(const OIIO::ImageBuf& img, const std::string& path) {
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + ".png";
     OIIO::ImageBuf out = img;

@@ -1,6 +1,6 @@
 // The images of a validation: a |dZ| heatmap with a colour bar, a mask-disagreement map, and
-// a contact sheet (renderer A | renderer B | error). Drawn with OpenImageIO (its colour maps
-// and text rendering; labels use Debian's DejaVu Sans).
+// a contact sheet (every renderer's colour in a row, the errors in the row below). Drawn with
+// OpenImageIO (its colour maps and text rendering; labels use Debian's DejaVu Sans).
 #pragma once
 
 #include "experiments/image/aov_image.h"
@@ -27,6 +27,9 @@ OIIO::ImageBuf colour(const image::AovImage& img);
 // Panels side by side, each with its caption above it, on a dark background.
 OIIO::ImageBuf contact_sheet(const std::vector<OIIO::ImageBuf>& panels,
                              const std::vector<std::string>& captions);
+
+// Images one above the other, left-aligned, on the same background.
+OIIO::ImageBuf stack(const std::vector<OIIO::ImageBuf>& rows);
 
 // Writes an 8-bit PNG atomically. Throws image::ImageError.
 void write_png(const OIIO::ImageBuf& img, const std::string& path);

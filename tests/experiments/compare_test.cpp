@@ -1,5 +1,6 @@
 // experiments/validate/compare.h: statistics on synthetic images with known answers.
 #include "experiments/validate/compare.h"
+#include "experiments/validate/report.h"
 #include "scenes/loader.h"
 
 #include <catch2/catch.hpp>
@@ -80,4 +81,29 @@ TEST_CASE("scene extent is the diagonal of the bounded primitives' box", "[valid
                      {"type": "plane", "material": "m"}]})",
                            "extent.json");
     CHECK_THAT(validate::scene_extent(s), WithinRel(std::sqrt(36.0 + 4.0 + 4.0), 1e-12));
+}
+
+TEST_CASE("a tessellated renderer's depth bound counts the common hits it explains", "[validate]") {
+    auto a = flat_hits(10, 10), b = flat_hits(10, 10);
+    b.mask[0] = 0.0f; // 99 common hits
+    std::vector<float> bound(b.pixels(), 0.01f);
+    for (int i = 1; i <= 4; ++i) b.z[size_t(i)] = 2.02f;   // beyond the bound
+    for (int i = 5; i <= 9; ++i) b.z[size_t(i)] = 2.0095f; // within it
+    const auto c = validate::compare(a, b, 2.0, bound);
+    REQUIRE(c.within_bound_percent);
+    CHECK_THAT(*c.within_bound_percent, WithinAbs(100.0 * 95.0 / 99.0, 1e-9));
+    CHECK_THAT(c.bound_relative.p99, WithinRel(0.005, 1e-6));
+    CHECK_FALSE(validate::compare(a, b, 2.0).within_bound_percent); // exact renderers: none
+    CHECK_THROWS_AS(validate::compare(a, b, 2.0, std::vector<float>(3)), std::invalid_argument);
+
+    // The thresholds judge such a pair by mask and bound only: its dZ is the meshes'.
+    validate::Thresholds t;
+    t.max_dz_p99_relative = 1e-6;
+    t.min_within_bound_percent = 99.0;
+    const auto f = t.failures(c);
+    REQUIRE(f.size() == 1);
+    CHECK(f[0].find("within the tessellation bound 95.96% < 99%") != std::string::npos);
+    t.min_within_bound_percent = 95.0;
+    CHECK(t.failures(c).empty());
+    CHECK(t.failures(validate::compare(a, b, 2.0)).size() == 1); // exact: the dZ limit applies
 }
