@@ -100,6 +100,19 @@ r=$(env PATH="$tmp/fake:$PATH" "$bin" render scenes/spheres.json --width 32 --he
   --backend povray -o "$tmp/p.png" 2>&1); rc=$?
 row "\`--backend povray\` with a povray that fails (exit 2)" 1 "exit $rc: \`${r//$'\n'/ }\`"
 
+# 6b. The same for the Blender reference, and a scene it cannot mesh (a smooth blend).
+r=$(env PATH=/nonexistent "$bin" render scenes/spheres.json --width 32 --height 32 --backend blender \
+  -o "$tmp/b.png" 2>&1); rc=$?
+row "\`--backend blender\` with no blender on PATH" 1 "exit $rc: \`${r//$'\n'/ }\`"
+printf '#!/bin/sh\necho "marchlab-blender: RuntimeError: something went wrong" >&2\nexit 2\n' \
+  > "$tmp/fake/blender"
+chmod +x "$tmp/fake/blender"
+r=$(env PATH="$tmp/fake:$PATH" "$bin" render scenes/spheres.json --width 32 --height 32 \
+  --backend blender -o "$tmp/b.png" 2>&1); rc=$?
+row "\`--backend blender\` with a blender that fails (exit 2)" 1 "exit $rc: \`${r//$'\n'/ }\`"
+r=$("$bin" render scenes/smooth.json --width 32 --height 32 --backend blender -o "$tmp/b.png" 2>&1); rc=$?
+row "\`--backend blender\` on a smooth blend" 1 "exit $rc: \`${r//$'\n'/ }\`"
+
 # 7. The fuzzer, if the sanitizer build has it.
 fuzz="$asan/tests/fuzz/scene_fuzzer"
 if [[ -x "$fuzz" ]]; then

@@ -75,7 +75,7 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
         const int x = margin + (e - lo_exp) * (bw - 1) / (hi_exp - lo_exp);
         text(out, std::max(0, x - 12), h + bar_h + 22, "1e" + std::to_string(e), 12);
     }
-    text(out, margin, h + bar_h + 38, "|dZ|, scene units; cyan: only one renderer hits", 12);
+    text(out, margin, h + bar_h + 38, "|dZ|, scene units; cyan: one-sided hit", 12);
     return out;
 }
 
