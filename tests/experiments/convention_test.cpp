@@ -5,8 +5,8 @@
 // vertical fov or a flipped image row order each move the sphere by many pixels. POV-Ray and
 // Blender are external programs: without them their part passes with a warning.
 #include "experiments/render/backend.h"
-#include "reference/common/run_program.h"
 #include "scenes/loader.h"
+#include "tests/support/external_program.h"
 
 #include <catch2/catch.hpp>
 
@@ -59,12 +59,8 @@ TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers"
     REQUIRE(expected.y < 28.0);
 
     std::vector<std::string> names = {"cpu", "embree"};
-    for (const char* program : {"povray", "blender"}) {
-        if (!reference::find_program(program).empty())
-            names.push_back(program);
-        else
-            WARN(program << " is not installed: its part of the convention test is not run");
-    }
+    for (const char* program : {"povray", "blender"})
+        if (test::have_program(program)) names.push_back(program);
     render::Request req;
     req.aovs = true;
     std::vector<image::AovImage> images;

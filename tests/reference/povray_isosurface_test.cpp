@@ -11,6 +11,8 @@
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
+#include "tests/support/external_program.h"
+#include "tests/support/sdl_text.h"
 #include "tests/support/temp_dir.h"
 
 #include <catch2/catch.hpp>
@@ -30,6 +32,7 @@ using reference::povray::SdlOptions;
 using reference::povray::to_sdl;
 using reference::povray::Unsupported;
 using Geometry = SdlOptions::Geometry;
+using test::vector_after;
 
 const std::string kSourceDir = MARCHLAB_SOURCE_DIR;
 
@@ -52,19 +55,8 @@ std::string sdl(const std::string& surfaces, Geometry g = Geometry::Analytic) {
     return to_sdl(parse(surfaces), {.trace_file = "", .geometry = g});
 }
 
-// The vector after the first occurrence of `key`.
-glm::dvec3 vector_after(const std::string& text, const std::string& key) {
-    const size_t at = text.find(key);
-    REQUIRE(at != std::string::npos);
-    glm::dvec3 v(0.0);
-    REQUIRE(std::sscanf(text.c_str() + at + key.size(), " <%lf, %lf, %lf>", &v.x, &v.y, &v.z) == 3);
-    return v;
-}
-
 bool have_povray() {
-    if (!reference::find_program("povray").empty()) return true;
-    WARN("povray is not installed (apt-get install povray): POV-Ray checks not run");
-    return false;
+    return test::have_program("povray");
 }
 
 struct PovRun {

@@ -11,6 +11,7 @@
 
 #include "experiments/validate/compare.h"
 #include "scenes/loader.h"
+#include "tests/support/external_program.h"
 #include "tests/support/temp_dir.h"
 
 #include <catch2/catch.hpp>
@@ -28,9 +29,7 @@ using reference::blender::BlenderOptions;
 using reference::blender::render_blender;
 
 bool have_blender() {
-    if (!reference::find_program("blender").empty()) return true;
-    WARN("blender is not installed (apt-get install blender): Blender checks not run");
-    return false;
+    return test::have_program("blender");
 }
 
 scene::Scene small(const std::string& name, int width) {
@@ -129,20 +128,15 @@ TEST_CASE("blender missing, failing or hung gives one clear error", "[blender]")
     image::AovImage img(s.image.width, s.image.height, true);
     test::TempDir dir;
     const auto script = [&](const std::string& name, const std::string& body) {
-        const std::string path = dir.file(name);
-        std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
-        std::filesystem::permissions(path, std::filesystem::perms::owner_all);
-        return path;
+        return test::fake_program(dir.path(), name, body);
     };
     BlenderOptions opt;
 
     SECTION("not on PATH") {
-        const std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
-        ::setenv("PATH", dir.path().c_str(), 1);
+        const test::ScopedPath path(dir.path().string());
         CHECK_THROWS_MATCHES(
             render_blender(s, img, opt), ToolError,
             Catch::Matchers::Message("blender: not found on PATH (apt-get install blender)"));
-        ::setenv("PATH", saved.c_str(), 1);
     }
     SECTION("a nonzero exit names the status and the script's line") {
         opt.runner.binary = script("fails", "echo 'Read prefs: x'\necho 'marchlab-blender: "

@@ -9,6 +9,7 @@
 
 #include "experiments/validate/compare.h"
 #include "scenes/loader.h"
+#include "tests/support/external_program.h"
 #include "tests/support/temp_dir.h"
 
 #include <catch2/catch.hpp>
@@ -26,9 +27,7 @@ using reference::povray::PovrayOptions;
 using reference::povray::render_povray;
 
 bool have_povray() {
-    if (!reference::find_program("povray").empty()) return true;
-    WARN("povray is not installed (apt-get install povray): POV-Ray checks not run");
-    return false;
+    return test::have_program("povray");
 }
 
 image::AovImage render_pov(const scene::Scene& s, const PovrayOptions& opt = {}) {
@@ -123,20 +122,15 @@ TEST_CASE("povray missing, failing or hung gives one clear error", "[povray]") {
     image::AovImage img(s.image.width, s.image.height, true);
     test::TempDir dir;
     const auto script = [&](const std::string& name, const std::string& body) {
-        const std::string path = dir.file(name);
-        std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
-        std::filesystem::permissions(path, std::filesystem::perms::owner_all);
-        return path;
+        return test::fake_program(dir.path(), name, body);
     };
     PovrayOptions opt;
 
     SECTION("not on PATH") {
-        const std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
-        ::setenv("PATH", dir.path().c_str(), 1);
+        const test::ScopedPath path(dir.path().string());
         CHECK_THROWS_MATCHES(
             render_povray(s, img, opt), PovrayError,
             Catch::Matchers::Message("povray: not found on PATH (apt-get install povray)"));
-        ::setenv("PATH", saved.c_str(), 1);
     }
     SECTION("a path that is no program") {
         opt.runner.binary = dir.file("no-povray-here");

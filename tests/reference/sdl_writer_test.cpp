@@ -4,6 +4,7 @@
 // of it.
 #include "reference/povray/sdl_writer.h"
 #include "scenes/loader.h"
+#include "tests/support/sdl_text.h"
 
 #include <catch2/catch.hpp>
 
@@ -17,6 +18,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
 using reference::povray::to_sdl;
 using reference::povray::Unsupported;
+using test::vector_after;
 
 std::string scene_json(const std::string& surfaces, const std::string& camera,
                        const std::string& background = R"({"type": "sky"})") {
@@ -44,15 +46,6 @@ const std::string kFrontCamera = R"({"lookfrom": [0, 0, 0], "lookat": [0, 0, -1]
 std::string sdl(const std::string& surfaces, const std::string& camera = kFrontCamera,
                 const std::string& background = R"({"type": "sky"})") {
     return to_sdl(scene::parse_scene(scene_json(surfaces, camera, background), "test.json"));
-}
-
-// The vector after the first occurrence of `key` ("right <x, y, z>").
-glm::dvec3 vector_after(const std::string& text, const std::string& key) {
-    const size_t at = text.find(key);
-    REQUIRE(at != std::string::npos);
-    glm::dvec3 v(0.0);
-    REQUIRE(std::sscanf(text.c_str() + at + key.size(), " <%lf, %lf, %lf>", &v.x, &v.y, &v.z) == 3);
-    return v;
 }
 
 void check_vector(glm::dvec3 got, glm::dvec3 want) {
