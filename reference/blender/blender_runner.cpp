@@ -22,13 +22,8 @@ std::string reason(const std::string& output) {
 } // namespace
 
 std::string run_blender(const RunRequest& req, const RunnerOptions& opt) {
-    const std::string exe = find_program(opt.binary);
-    if (exe.empty())
-        throw ToolError(opt.binary.find('/') == std::string::npos
-                            ? "blender: " + (opt.binary == "blender" ? "" : opt.binary + " ") +
-                                  "not found on PATH (apt-get install blender)"
-                            : "blender: " + opt.binary + " is not an executable file");
-    const std::vector<std::string> argv = {exe,
+    const Tool blender("blender", opt.binary);
+    const std::vector<std::string> argv = {blender.find(),
                                            "-b",
                                            "--factory-startup",
                                            "--python-exit-code",
@@ -39,13 +34,7 @@ std::string run_blender(const RunRequest& req, const RunnerOptions& opt) {
                                            req.scene_file,
                                            req.image_file,
                                            std::to_string(opt.threads)};
-    const ProgramResult r = run_program(argv, opt.timeout_s, req.workdir);
-    if (r.timed_out)
-        throw ToolError("blender: timed out after " + std::to_string(opt.timeout_s) + " s");
-    if (r.status != 0)
-        throw ToolError("blender exited with status " + std::to_string(r.status) + ": " +
-                        reason(r.output));
-    return r.output;
+    return blender.run(argv, opt.timeout_s, req.workdir, reason);
 }
 
 } // namespace reference::blender

@@ -70,4 +70,25 @@ std::string last_line(const std::string& output) {
                          end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
+std::string Tool::find() const {
+    const std::string exe = find_program(binary_);
+    if (!exe.empty()) return exe;
+    if (binary_.find('/') != std::string::npos)
+        throw ToolError(tool_ + ": " + binary_ + " is not an executable file");
+    throw ToolError(tool_ + ": " + (binary_ == tool_ ? "" : binary_ + " ") +
+                    "not found on PATH (apt-get install " + tool_ + ")");
+}
+
+std::string Tool::run(const std::vector<std::string>& argv, int timeout_s,
+                      const std::string& workdir,
+                      std::string (*why)(const std::string& output)) const {
+    const ProgramResult r = run_program(argv, timeout_s, workdir);
+    if (r.timed_out)
+        throw ToolError(tool_ + ": timed out after " + std::to_string(timeout_s) + " s");
+    if (r.status != 0)
+        throw ToolError(tool_ + " exited with status " + std::to_string(r.status) + ": " +
+                        why(r.output));
+    return r.output;
+}
+
 } // namespace reference

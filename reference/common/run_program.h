@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace reference {
@@ -38,5 +39,26 @@ std::string find_program(const std::string& name);
 // The last non-empty line of a program's output, without trailing whitespace ("" if none),
 // for one-line error messages.
 std::string last_line(const std::string& output);
+
+// An external renderer's run, with its errors in one line each (ToolError). `tool` is the
+// program's Debian name ("povray"), which starts every message; `binary` what to run (the
+// tool's name on PATH, or a path, as tests name stand-ins).
+class Tool {
+public:
+    Tool(std::string tool, std::string binary)
+        : tool_(std::move(tool)), binary_(std::move(binary)) {}
+
+    // The executable's path. Throws "<tool>: not found on PATH (apt-get install <tool>)" or
+    // "<tool>: <path> is not an executable file".
+    std::string find() const;
+
+    // Runs argv (argv[0] from find()) in workdir and returns its output. Throws "<tool>: timed
+    // out after N s" or "<tool> exited with status N: <why(output)>".
+    std::string run(const std::vector<std::string>& argv, int timeout_s, const std::string& workdir,
+                    std::string (*why)(const std::string& output)) const;
+
+private:
+    std::string tool_, binary_;
+};
 
 } // namespace reference

@@ -26,13 +26,8 @@ std::string reason(const std::string& output) {
 } // namespace
 
 std::string run_povray(const RunRequest& req, const RunnerOptions& opt) {
-    const std::string exe = find_program(opt.binary);
-    if (exe.empty())
-        throw PovrayError(opt.binary.find('/') == std::string::npos
-                              ? "povray: " + (opt.binary == "povray" ? "" : opt.binary + " ") +
-                                    "not found on PATH (apt-get install povray)"
-                              : "povray: " + opt.binary + " is not an executable file");
-    std::vector<std::string> argv = {exe,
+    const Tool povray("povray", opt.binary);
+    std::vector<std::string> argv = {povray.find(),
                                      "+I" + req.scene_file,
                                      "+O" + req.image_file,
                                      "+FN16",
@@ -48,14 +43,7 @@ std::string run_povray(const RunRequest& req, const RunnerOptions& opt) {
         argv.insert(argv.end(), {"+A0.0", "+AM1", "+R" + std::to_string(n)});
     }
     if (opt.threads > 0) argv.push_back("+WT" + std::to_string(opt.threads));
-
-    const ProgramResult r = run_program(argv, opt.timeout_s, req.workdir);
-    if (r.timed_out)
-        throw PovrayError("povray: timed out after " + std::to_string(opt.timeout_s) + " s");
-    if (r.status != 0)
-        throw PovrayError("povray exited with status " + std::to_string(r.status) + ": " +
-                          reason(r.output));
-    return r.output;
+    return povray.run(argv, opt.timeout_s, req.workdir, reason);
 }
 
 } // namespace reference::povray
