@@ -78,11 +78,11 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     for (size_t i = 0; i < out.size(); ++i) {
         r.seconds.push_back(out[i].seconds);
         for (size_t j = i + 1; j < out.size(); ++j) {
-            validate::PairResult p{
-                names[i],
-                names[j],
-                validate::compare(out[i].image, out[j].image, extent, out[j].depth_bound),
-                {}};
+            validate::PairResult p{names[i],
+                                   names[j],
+                                   validate::compare(out[i].image, out[j].image, extent,
+                                                     out[j].depth_bound, out[j].tessellation_bound),
+                                   {}};
             p.failures = a.limits.failures(p.cmp);
             r.pairs.push_back(std::move(p));
         }

@@ -132,6 +132,7 @@ Outcome render_blender(const scene::Scene& s, const Request& req) {
     try {
         const auto st = reference::blender::render_blender(s, out.image, opt);
         out.seconds = st.seconds, out.rays = st.rays, out.depth_bound = st.depth_bound;
+        out.tessellation_bound = st.tessellation_bound;
     } catch (const reference::blender::Unsupported& e) {
         throw Unsupported(s.source + ": " + e.what() +
                           " (the Blender reference renders analytic scenes only)");

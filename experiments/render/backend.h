@@ -40,10 +40,12 @@ struct Outcome {
     double mean_steps = 0.0; // marcher only
     int max_steps = 0;
     bool cancelled = false;
-    Backend used = Backend::Cpu;    // what actually rendered (Auto resolves to Cuda or Cpu)
-    std::string note;               // e.g. why Auto fell back to the CPU
-    double kernel_ms = 0.0;         // CUDA: the render kernel alone
-    std::vector<float> depth_bound; // Blender: per pixel, the depth error tessellation explains
+    Backend used = Backend::Cpu; // what actually rendered (Auto resolves to Cuda or Cpu)
+    std::string note;            // e.g. why Auto fell back to the CPU
+    double kernel_ms = 0.0;      // CUDA: the render kernel alone
+    // Blender, per pixel: the depth error its tessellation and sampling explain, and the part
+    // that tessellation alone explains (reference/blender/render_blender.h).
+    std::vector<float> depth_bound, tessellation_bound;
 };
 
 // A scene the chosen backend cannot render (an analytic reference given a smooth blend, or a

@@ -35,18 +35,24 @@ nlohmann::json Comparison::to_json() const {
             {"psnr_db", psnr},
             {"within_bound_percent",
              within_bound_percent ? nlohmann::json(*within_bound_percent) : nlohmann::json()},
-            {"bound_relative", within_bound_percent ? j(bound_relative) : nlohmann::json()}};
+            {"bound_relative", within_bound_percent ? j(bound_relative) : nlohmann::json()},
+            {"tessellation_relative",
+             within_bound_percent ? j(tessellation_relative) : nlohmann::json()}};
 }
 
 Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
-                   const std::vector<float>& b_depth_bound) {
+                   const std::vector<float>& b_depth_bound,
+                   const std::vector<float>& b_tessellation_bound) {
+    const auto fits = [&](const std::vector<float>& v) {
+        return v.empty() || v.size() == b.pixels();
+    };
     if (a.width != b.width || a.height != b.height || !a.has_aovs() || !b.has_aovs() ||
-        !(b_depth_bound.empty() || b_depth_bound.size() == b.pixels()))
+        !fits(b_depth_bound) || !fits(b_tessellation_bound))
         throw std::invalid_argument("compare: images differ in size or lack AOVs");
     Comparison c;
     c.pixels = (long long)a.pixels();
     c.extent = extent;
-    std::vector<double> dz, rel, ang, bound;
+    std::vector<double> dz, rel, ang, bound, tess;
     long long within = 0;
     for (size_t i = 0; i < a.pixels(); ++i) {
         const bool ha = a.mask[i] > 0.5f, hb = b.mask[i] > 0.5f;
@@ -63,6 +69,7 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
             within += d <= double(b_depth_bound[i]);
             bound.push_back(double(b_depth_bound[i]) / extent);
         }
+        if (!b_tessellation_bound.empty()) tess.push_back(double(b_tessellation_bound[i]) / extent);
         const glm::dvec3 na(a.normal[3 * i], a.normal[3 * i + 1], a.normal[3 * i + 2]);
         const glm::dvec3 nb(b.normal[3 * i], b.normal[3 * i + 1], b.normal[3 * i + 2]);
         const double la = glm::length(na), lb = glm::length(nb);
@@ -74,6 +81,7 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
     if (!b_depth_bound.empty()) {
         c.within_bound_percent = c.both ? 100.0 * double(within) / double(c.both) : 100.0;
         c.bound_relative = spread(bound);
+        c.tessellation_relative = spread(tess);
     }
 
     const OIIO::ImageSpec spec(a.width, a.height, 3, OIIO::TypeDesc::FLOAT);

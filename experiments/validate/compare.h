@@ -30,9 +30,10 @@ struct Comparison {
     Spread dz_relative;               // dz / extent
     Spread normal_deg;                // angle between the normals over common hits, degrees
     double psnr = 0.0;                // colour, over all pixels, in dB (OpenImageIO's)
-    // b tessellated: % of common hits with |dZ| within b's depth bound, and that bound / extent.
+    // b tessellated: % of common hits with |dZ| within b's depth bound, that bound / extent,
+    // and the part of it that tessellation alone explains / extent.
     std::optional<double> within_bound_percent;
-    Spread bound_relative;
+    Spread bound_relative, tessellation_relative;
 
     double mask_disagreement_percent() const {
         return pixels ? 100.0 * double(only_a + only_b) / double(pixels) : 0.0;
@@ -40,10 +41,12 @@ struct Comparison {
     nlohmann::json to_json() const;
 };
 
-// a and b: same size, both with AOVs; b_depth_bound: empty, or per pixel the depth error that
-// b's tessellation explains (render::Outcome::depth_bound). Throws std::invalid_argument.
+// a and b: same size, both with AOVs; b_depth_bound and b_tessellation_bound: empty, or per
+// pixel the depth error that b's meshes explain, all told and by tessellation alone
+// (render::Outcome). Throws std::invalid_argument.
 Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
-                   const std::vector<float>& b_depth_bound = {});
+                   const std::vector<float>& b_depth_bound = {},
+                   const std::vector<float>& b_tessellation_bound = {});
 
 // The scene's size: the diagonal of the world bounding box of its bounded primitives (planes
 // and infinite cylinders left out); 1 when it has none.

@@ -64,18 +64,19 @@ void write_report(const Run& run, const std::string& dir) {
           "(the diagonal of its bounded primitives' bounding box). PSNR is OpenImageIO's, over "
           "the colour of all pixels. Where Blender is in the pair, \"in bound\" is the share of "
           "common hits whose |dZ| lies within the error that Blender's tessellation explains "
-          "(reference/blender/render_blender.h), and \"bound p99\" that bound's 99th percentile "
-          "over the extent.\n\n"
+          "(reference/blender/render_blender.h), \"bound p99\" that bound's 99th percentile "
+          "over the extent, and \"tess. p99\" the 99th percentile of its part that "
+          "tessellation alone explains, next to the measured p99 / extent.\n\n"
        << "- command: `" << run.command << "`\n"
        << "- build: `" << run.build << "`\n"
        << "- host: " << run.host << "\n"
        << "- parameters: `" << run.parameters.dump() << "`\n"
        << "- thresholds: `" << run.thresholds.to_json().dump() << "`\n\n"
        << "| scene | size | pair | only a | only b | mask % | \\|dZ\\| median | p99 | max "
-       << "| p99 / extent | normal ° median | p99 | max | PSNR dB | in bound % | bound p99 "
-       << "| verdict |\n"
+       << "| p99 / extent | tess. p99 | normal ° median | p99 | max | PSNR dB | in bound % "
+       << "| bound p99 | verdict |\n"
        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-       << "| --- | --- | --- |\n";
+       << "| --- | --- | --- | --- |\n";
     nlohmann::json scenes = nlohmann::json::array();
     for (const auto& s : run.scenes) {
         nlohmann::json pairs = nlohmann::json::array();
@@ -85,9 +86,10 @@ void write_report(const Run& run, const std::string& dir) {
                << p.b << " | " << c.only_a << " | " << c.only_b << " | "
                << fmt("%.4f", c.mask_disagreement_percent()) << " | " << fmt("%.2e", c.dz.median)
                << " | " << fmt("%.2e", c.dz.p99) << " | " << fmt("%.2e", c.dz.max) << " | "
-               << fmt("%.2e", c.dz_relative.p99) << " | " << fmt("%.4f", c.normal_deg.median)
-               << " | " << fmt("%.3f", c.normal_deg.p99) << " | " << fmt("%.2f", c.normal_deg.max)
-               << " | " << fmt("%.1f", c.psnr) << " | "
+               << fmt("%.2e", c.dz_relative.p99) << " | "
+               << (c.within_bound_percent ? fmt("%.2e", c.tessellation_relative.p99) : "") << " | "
+               << fmt("%.4f", c.normal_deg.median) << " | " << fmt("%.3f", c.normal_deg.p99)
+               << " | " << fmt("%.2f", c.normal_deg.max) << " | " << fmt("%.1f", c.psnr) << " | "
                << (c.within_bound_percent ? fmt("%.2f", *c.within_bound_percent) : "") << " | "
                << (c.within_bound_percent ? fmt("%.2e", c.bound_relative.p99) : "") << " | "
                << (p.failures.empty() ? "pass" : "**fail**") << " |\n";

@@ -79,6 +79,7 @@ BlenderRenderStats render_blender(const scene::Scene& s, image::AovImage& out,
         const double pixel_angle =
             2.0 * std::tan(0.5 * double(s.camera.vfov_deg) * M_PI / 180.0) / h;
         st.depth_bound.assign(out.pixels(), 0.0f);
+        st.tessellation_bound.assign(out.pixels(), 0.0f);
         for (size_t i = 0; i < out.pixels(); ++i) {
             const RayD ray = view.ray(double(i % size_t(w)) + 0.5, double(i / size_t(w)) + 0.5);
             const int id = int(std::lround(index[i])) - 1;
@@ -90,19 +91,22 @@ BlenderRenderStats render_blender(const scene::Scene& s, image::AovImage& out,
                 out.rgb[3 * i] = float(bg.x), out.rgb[3 * i + 1] = float(bg.y),
                             out.rgb[3 * i + 2] = float(bg.z);
             }
-            // Blender (x, y, z) is marchlab (x, z, -y).
-            const glm::dvec3 n =
-                hit ? glm::normalize(glm::dvec3(nx[i], nz[i], -ny[i])) : glm::dvec3(0.0);
+            // Blender (x, y, z) is marchlab (x, z, -y); a hit without a normal faces the eye.
+            const glm::dvec3 nb(nx[i], nz[i], -ny[i]);
+            const glm::dvec3 n = !hit                    ? glm::dvec3(0.0)
+                                 : glm::length(nb) > 0.0 ? glm::normalize(nb)
+                                                         : -ray.dir;
             out.z[i] = hit ? float(t) : kMissDepth;
             out.normal[3 * i] = float(n.x), out.normal[3 * i + 1] = float(n.y),
                            out.normal[3 * i + 2] = float(n.z);
             out.mask[i] = hit ? 1.0f : 0.0f;
             out.steps[i] = 0.0f;
             out.id[i] = hit ? float(id) : -1.0f;
-            if (hit)
-                st.depth_bound[i] = float((st.deviation[size_t(id)] + 0.005 * t * pixel_angle) /
-                                              std::max(std::abs(glm::dot(n, ray.dir)), 1e-6) +
-                                          1e-6 * t);
+            if (!hit) continue;
+            const double cosine = std::max(std::abs(glm::dot(n, ray.dir)), 1e-6);
+            st.tessellation_bound[i] = float(st.deviation[size_t(id)] / cosine);
+            st.depth_bound[i] =
+                float((st.deviation[size_t(id)] + 0.005 * t * pixel_angle) / cosine + 1e-6 * t);
         }
     }
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -45,7 +45,8 @@ struct BlenderRenderStats {
     // (0.005 px: how far from the centre Cycles' narrowest filter samples; 1e-6: float
     // rounding). 0 on a miss.
     std::vector<float> depth_bound;
-    std::string log; // Blender's output
+    std::vector<float> tessellation_bound; // its first term alone: deviation / |cos theta|
+    std::string log;                       // Blender's output
 };
 
 // Fills `out` (width x height of the scene, with or without AOVs). Throws Unsupported (the

@@ -87,12 +87,14 @@ TEST_CASE("a tessellated renderer's depth bound counts the common hits it explai
     auto a = flat_hits(10, 10), b = flat_hits(10, 10);
     b.mask[0] = 0.0f; // 99 common hits
     std::vector<float> bound(b.pixels(), 0.01f);
-    for (int i = 1; i <= 4; ++i) b.z[size_t(i)] = 2.02f;   // beyond the bound
-    for (int i = 5; i <= 9; ++i) b.z[size_t(i)] = 2.0095f; // within it
-    const auto c = validate::compare(a, b, 2.0, bound);
+    for (int i = 1; i <= 4; ++i) b.z[size_t(i)] = 2.02f;       // beyond the bound
+    for (int i = 5; i <= 9; ++i) b.z[size_t(i)] = 2.0095f;     // within it
+    const std::vector<float> tessellation(b.pixels(), 0.004f); // its part of the bound
+    const auto c = validate::compare(a, b, 2.0, bound, tessellation);
     REQUIRE(c.within_bound_percent);
     CHECK_THAT(*c.within_bound_percent, WithinAbs(100.0 * 95.0 / 99.0, 1e-9));
     CHECK_THAT(c.bound_relative.p99, WithinRel(0.005, 1e-6));
+    CHECK_THAT(c.tessellation_relative.p99, WithinRel(0.002, 1e-6));
     CHECK_FALSE(validate::compare(a, b, 2.0).within_bound_percent); // exact renderers: none
     CHECK_THROWS_AS(validate::compare(a, b, 2.0, std::vector<float>(3)), std::invalid_argument);
 

@@ -66,8 +66,12 @@ TEST_CASE("blender depth, normal, mask, id and colour agree with Embree within t
             ref(s.image.width, s.image.height, true);
         const auto st = render_blender(s, bl, opt);
         reference::render_embree(s, ref, 2, 100.0);
-        const validate::Comparison c =
-            validate::compare(ref, bl, validate::scene_extent(s), st.depth_bound);
+        const validate::Comparison c = validate::compare(ref, bl, validate::scene_extent(s),
+                                                         st.depth_bound, st.tessellation_bound);
+        long long beyond = 0; // tessellation is part of the whole bound
+        for (size_t i = 0; i < bl.pixels(); ++i)
+            beyond += st.tessellation_bound[i] > st.depth_bound[i];
+        CHECK(beyond == 0);
         REQUIRE(c.within_bound_percent);
         CAPTURE(name, c.only_a, c.only_b, *c.within_bound_percent, c.dz_relative.p99,
                 c.bound_relative.p99, c.normal_deg.p99, c.psnr);
