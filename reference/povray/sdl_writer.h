@@ -60,7 +60,7 @@
 // one texture, so a subtree whose leaves carry two materials is refused, naming the leaf.
 //
 // Refused (Unsupported, naming the node path): the Perlin sphere and the Mandelbulb (neither
-// an exact object nor an isosurface function here), cloud materials and the normals material.
+// an exact object nor an isosurface function here) and cloud materials.
 //
 // Shading. Per material: pigment kd; finish { diffuse 1, ambient ka la A / kd (A the scene's
 // ambient colour, so that POV-Ray's pigment x ambient gives ka la A), phong = mean of ks,
@@ -70,7 +70,11 @@
 // channel of 0 becomes 1e-6 (so that ambient can still be expressed). The scene has no
 // shadows: every object is `no_shadow` (not the lights `shadowless`, which in POV-Ray 3.7
 // also loses their highlights). Flat materials are
-// `finish { ambient 1 diffuse 0 }` under ambient_light 1. The sky background is a sky_sphere
+// `finish { ambient 1 diffuse 0 }` under ambient_light 1, and so is the normals material,
+// (N + 1) / 2, whose pigment averages three `slope` patterns, one per world axis, each through
+// a colour map that undoes the pattern's angle scale (1 - angle / pi, measured) to within 4e-5
+// (POV-Ray takes slope directions in world space however the object turns, also measured).
+// The sky background is a sky_sphere
 // gradient along y, exactly lerp(horizon, zenith, (dir.y + 1) / 2); gamma is 1 throughout.
 //
 // Depth. After the scene the file computes every pixel-centre ray of marchlab's camera in

@@ -276,8 +276,11 @@ TEST_CASE("sdl isosurface: refusals name the node", "[povray][sdl][isosurface]")
             Geometry::Analytic,
             "surfaces[0].children[1]: material \"grey\" differs from \"white\" of "
             "surfaces[0].children[0], but an isosurface has one texture");
-    refused(R"([{"type": "perturbed_sphere", "radius": 1, "material": "n"}])", Geometry::Analytic,
-            "surfaces[0]: material \"n\" has no POV-Ray equivalent (cloud and normals materials)");
+    // The normals material works on isosurfaces too: world axes, as the isosurface is in world
+    // coordinates.
+    CHECK_THAT(sdl(R"([{"type": "perturbed_sphere", "radius": 1, "material": "n"}])"),
+               Contains("slope { <1, 0, 0> } color_map { ML_SlopeR }") &&
+                   Contains("texture { ML_Material"));
     // Hard CSG of two materials stays exact in the analytic mode.
     CHECK_THAT(sdl(R"([{"type": "union", "material": "white", "children": [
                          {"type": "sphere", "radius": 1},

@@ -117,6 +117,42 @@ TEST_CASE("povray depth, normal, mask and id agree with Embree on the canonical 
     }
 }
 
+TEST_CASE("povray normals material: (N + 1) / 2 in world axes on rotated leaves and CSG cuts",
+          "[povray]") {
+    if (!have_povray()) return;
+    const scene::Scene s = scene::parse_scene(R"({
+      "camera": {"lookfrom": [0.5, 1.5, 6], "lookat": [0, 0, 0], "vfov": 40},
+      "image": {"width": 96, "height": 64},
+      "background": {"type": "constant", "color": [0, 0, 0]},
+      "materials": {"n": {"type": "normals"}},
+      "surfaces": [
+        {"type": "box", "half_extents": [0.5, 0.4, 0.3], "material": "n",
+         "transform": {"translate": [-1.3, 0, 0], "rotate": [30, 45, 10]}},
+        {"type": "difference", "material": "n",
+         "transform": {"translate": [0.9, 0, 0], "rotate": [0, -30, 20]},
+         "children": [{"type": "box", "half_extents": [0.6, 0.6, 0.6],
+                       "transform": {"rotate": [15, 0, 0]}},
+                      {"type": "sphere", "radius": 0.75}]}]})",
+                                              "normals.json");
+    const image::AovImage pov = render_pov(s), ref = render_ref(s);
+    long long hits = 0, off = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < pov.pixels(); ++i) {
+        if (pov.mask[i] < 0.5f || ref.mask[i] < 0.5f || pov.id[i] != ref.id[i]) continue;
+        ++hits;
+        double d = 0.0;
+        for (int k = 0; k < 3; ++k)
+            d = std::max(d, double(std::abs(pov.rgb[3 * i + k] - ref.rgb[3 * i + k])));
+        worst = std::max(worst, d);
+        off += d > 1e-3;
+    }
+    CAPTURE(hits, off, worst);
+    REQUIRE(hits > 500);
+    // Silhouette and crease pixels may see another face of the polyhedron; the rest agree to
+    // the colour map's 4e-5 and the PNG's 16 bits (measured: all of them, within 4.2e-5).
+    CHECK(double(off) <= 0.01 * double(hits));
+}
+
 TEST_CASE("povray missing, failing or hung gives one clear error", "[povray]") {
     const scene::Scene s = off_centre_sphere();
     image::AovImage img(s.image.width, s.image.height, true);

@@ -178,11 +178,9 @@ TEST_CASE("sdl refuses what POV-Ray cannot express, naming the node", "[povray][
                Contains("isosurface {"));
     refused(R"([{"type": "mandelbulb", "material": "white"}])",
             "surfaces[0]: mandelbulb has no analytic POV-Ray form");
-    refused(R"([{"type": "sphere", "radius": 1, "material": "n"}])",
-            "surfaces[0]: material \"n\" has no POV-Ray equivalent (cloud and normals materials)");
+
     refused(R"([{"type": "sphere", "radius": 1, "material": "cloud"}])",
-            "surfaces[0]: material \"cloud\" has no POV-Ray equivalent (cloud and normals "
-            "materials)");
+            "surfaces[0]: material \"cloud\" has no POV-Ray equivalent (cloud materials)");
     // k = 0 is the hard operation.
     CHECK_THAT(sdl(R"([{"type": "smooth_union", "k": 0, "material": "white", "children": [
                          {"type": "sphere", "radius": 1}, {"type": "box", "half_extents": [1, 1, 1]}]}])"),
