@@ -20,6 +20,7 @@ struct RenderArgs {
     std::optional<int> width, height, spp;
     std::optional<std::uint32_t> seed;
     int threads = 0;
+    int tool_timeout_s = 600; // POV-Ray and Blender
     int tile = 16;
     std::string backend = "cpu";
     std::string block = "8x8";
@@ -59,6 +60,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     req.backend = render::parse_backend(a.backend);
     req.march = a.march.params();
     req.threads = a.threads;
+    req.tool_timeout_s = a.tool_timeout_s;
     req.tile = a.tile;
     if (std::sscanf(a.block.c_str(), "%dx%d", &req.block_x, &req.block_y) != 2 || req.block_x < 1 ||
         req.block_y < 1 || req.block_x * req.block_y > 1024)
@@ -138,6 +140,10 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
                     "Samples per pixel; 1 = the pixel centre (overrides the scene)")
         ->check(CLI::Range(1, 65536));
     cmd->add_option("--seed", args->seed, "Seed of the sample jitter (overrides the scene)");
+    cmd->add_option("--tool-timeout", args->tool_timeout_s,
+                    "Seconds POV-Ray or Blender may run before it is stopped with an error")
+        ->check(CLI::Range(1, 86400))
+        ->capture_default_str();
     cmd->add_option("--threads", args->threads, "CPU threads; 0 = all, 1 = the serial baseline")
         ->check(CLI::Range(0, 4096))
         ->capture_default_str();

@@ -25,6 +25,7 @@ struct ValidateArgs {
     std::string out = "results/validation";
     std::optional<int> width, height;
     int threads = 0;
+    int tool_timeout_s = 600;                         // POV-Ray and Blender
     std::vector<std::string> references = {"embree"}; // the renderers that judge the marcher
     MarchOptions march;
     validate::Thresholds limits;
@@ -54,6 +55,7 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     render::Request req;
     req.march = a.march.params();
     req.threads = a.threads;
+    req.tool_timeout_s = a.tool_timeout_s;
     req.aovs = true;
     req.max_distance = req.march.t_max; // the marcher gives up there; so do the references
     const std::vector<std::string> refs = a.ordered_references();
@@ -170,6 +172,10 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
         ->check(CLI::Range(1, 32768));
     cmd->add_option("--height", args->height, "Image height (overrides the scene)")
         ->check(CLI::Range(1, 32768));
+    cmd->add_option("--tool-timeout", args->tool_timeout_s,
+                    "Seconds POV-Ray or Blender may run before it is stopped with an error")
+        ->check(CLI::Range(1, 86400))
+        ->capture_default_str();
     cmd->add_option("--threads", args->threads, "CPU threads; 0 = all")->check(CLI::Range(0, 4096));
     cmd->add_option("--references,--reference", args->references,
                     "The renderers the marcher is compared with, comma-separated: embree, povray "

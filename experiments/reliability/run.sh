@@ -89,7 +89,7 @@ r=$("$bin" render scenes/spheres.json --width 64 --height 64 --backend auto -o "
 row "\`--backend auto\` on a machine without a usable GPU" 1 "exit $rc: \`${r//$'\n'/ }\`"
 
 # 6. The POV-Ray reference missing, or failing (a stand-in that exits 2). Hangs are ended by
-#    its time limit (600 s; tests/reference/render_povray_test.cpp checks a 1 s one).
+#    its time limit (--tool-timeout, 600 s by default; a hang is tried below for Blender).
 r=$(env PATH=/nonexistent "$bin" render scenes/spheres.json --width 32 --height 32 --backend povray \
   -o "$tmp/p.png" 2>&1); rc=$?
 row "\`--backend povray\` with no povray on PATH" 1 "exit $rc: \`${r//$'\n'/ }\`"
@@ -112,6 +112,10 @@ r=$(env PATH="$tmp/fake:$PATH" "$bin" render scenes/spheres.json --width 32 --he
 row "\`--backend blender\` with a blender that fails (exit 2)" 1 "exit $rc: \`${r//$'\n'/ }\`"
 r=$("$bin" render scenes/smooth.json --width 32 --height 32 --backend blender -o "$tmp/b.png" 2>&1); rc=$?
 row "\`--backend blender\` on a smooth blend" 1 "exit $rc: \`${r//$'\n'/ }\`"
+printf '#!/bin/sh\nexec sleep 60\n' > "$tmp/fake/blender"
+r=$(env PATH="$tmp/fake:$PATH" "$bin" render scenes/spheres.json --width 32 --height 32 \
+  --backend blender --tool-timeout 2 -o "$tmp/b.png" 2>&1); rc=$?
+row "\`--backend blender\` with a blender that hangs (\`--tool-timeout 2\`)" 1 "exit $rc: \`${r//$'\n'/ }\`"
 
 # 7. The fuzzer, if the sanitizer build has it.
 fuzz="$asan/tests/fuzz/scene_fuzzer"

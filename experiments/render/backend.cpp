@@ -107,6 +107,7 @@ Outcome render_povray(const scene::Scene& s, const Request& req) {
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     reference::povray::PovrayOptions opt;
     opt.runner.threads = req.threads;
+    opt.runner.timeout_s = req.tool_timeout_s;
     opt.max_distance = req.max_distance;
     try {
         const auto st = reference::povray::render_povray(s, out.image, opt);
@@ -128,6 +129,7 @@ Outcome render_blender(const scene::Scene& s, const Request& req) {
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     reference::blender::BlenderOptions opt;
     opt.runner.threads = req.threads;
+    opt.runner.timeout_s = req.tool_timeout_s;
     opt.max_distance = req.max_distance;
     try {
         const auto st = reference::blender::render_blender(s, out.image, opt);

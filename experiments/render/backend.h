@@ -26,6 +26,7 @@ struct Request {
     marcher::MarchParams march;  // the marcher's; ignored by the references
     double max_distance = 1e300; // references: hits beyond count as misses (validation: t_max)
     int threads = 0;             // 0: all
+    int tool_timeout_s = 600;    // POV-Ray and Blender: stopped (and an error) after this long
     int tile = 16;
     int block_x = 8, block_y = 8; // CUDA thread block
     bool aovs = false;

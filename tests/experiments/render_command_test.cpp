@@ -1,6 +1,7 @@
 // experiments/cli/render_command.cpp: the `marchlab render` command end to end.
 #include "experiments/image/aov_image.h"
 #include "experiments/render/backend.h"
+#include "tests/support/external_program.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -90,9 +91,9 @@ TEST_CASE("help describes every render option", "[cli]") {
     CHECK(top.output.find("render") != std::string::npos);
     const auto r = test::run_command(kBin + " render --help");
     CHECK(r.status == 0);
-    for (const char* opt :
-         {"--output", "--width", "--height", "--spp", "--threads", "--seed", "--preset", "--eps",
-          "--min-step", "--t-max", "--max-steps", "--normal-h", "--backend", "--quiet"}) {
+    for (const char* opt : {"--output", "--width", "--height", "--spp", "--threads", "--seed",
+                            "--preset", "--eps", "--min-step", "--t-max", "--max-steps",
+                            "--normal-h", "--backend", "--tool-timeout", "--quiet"}) {
         CAPTURE(opt);
         CHECK(r.output.find(opt) != std::string::npos);
     }
@@ -121,5 +122,20 @@ TEST_CASE("the CUDA backend says clearly when it cannot run, and auto falls back
         CHECK_FALSE(std::filesystem::exists(dir.file("c.png")));
         CHECK(fallback.output.find("rendered on the CPU") != std::string::npos);
         CHECK(fallback.output.find("(cpu,") != std::string::npos);
+    }
+}
+
+TEST_CASE("a hung POV-Ray or Blender is stopped at --tool-timeout, naming the program", "[cli]") {
+    test::TempDir dir;
+    for (const char* program : {"povray", "blender"}) {
+        test::fake_program(dir.path(), program, "exec sleep 60");
+        const std::string out = dir.file(std::string(program) + ".png");
+        const auto r = test::run_command(
+            "PATH=" + dir.path().string() + ":$PATH " + kBin + " render " + kScene +
+            " --width 16 --height 16 --backend " + program + " --tool-timeout 1 -o " + out);
+        CAPTURE(program, r.output);
+        CHECK(r.status == 1);
+        CHECK(r.output.find(std::string(program) + ": timed out after 1 s") != std::string::npos);
+        CHECK_FALSE(std::filesystem::exists(out));
     }
 }
