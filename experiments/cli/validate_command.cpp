@@ -116,6 +116,7 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
     if (!std::filesystem::is_directory(a.out))
         throw CommandError(a.out + ": cannot create the output directory");
 
+    if (a.ordered_references().empty()) throw CommandError("validate: --references names none");
     validate::Run run;
     run.command = run_info::command_line(inv.argc, inv.argv);
     run.build = run_info::build_json().dump();
@@ -165,7 +166,9 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
         "Render scenes with the marcher and with references (Embree, POV-Ray, Blender) at pixel "
         "centres, and report per-pixel differences (mask, depth, normal, colour) of every pair "
         "with images and summary.md");
-    cmd->add_option("scenes", args->scenes, "Scene files (analytic scenes: no smooth blends)")
+    cmd->add_option("scenes", args->scenes,
+                    "Scene files (analytic ones for Embree and Blender; POV-Ray also takes smooth "
+                    "blends and perturbed spheres)")
         ->required();
     cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
     cmd->add_option("--width", args->width, "Image width (overrides the scene)")

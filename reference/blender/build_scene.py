@@ -67,7 +67,8 @@ def cylinder(r, y0, y1, segments, bands):
     # length, and two flat caps with their own vertices so that the side's normals are not
     # averaged with theirs.
     n = segments
-    ring = [(r * math.cos(2 * math.pi * j / n), -r * math.sin(2 * math.pi * j / n)) for j in range(n)]
+    angles = [2 * math.pi * j / n for j in range(n)]
+    ring = [(r * math.cos(a), -r * math.sin(a)) for a in angles]
     verts = [(x, y0 + (y1 - y0) * k / bands, z) for k in range(bands + 1) for x, z in ring]
     faces = [(k * n + j, k * n + (j + 1) % n, (k + 1) * n + (j + 1) % n, (k + 1) * n + j)
              for k in range(bands) for j in range(n)]
@@ -169,9 +170,10 @@ def phong(nodes, spec, lights):
         l = to_blender(light["direction"])
         cos_nl = nodes.vmath("DOT_PRODUCT", ns, l)
         lit = nodes.math("GREATER_THAN", cos_nl, 0.0)
-        r = nodes.vmath("SUBTRACT", nodes.vmath("SCALE", ns, scale=nodes.math("MULTIPLY", cos_nl, 2.0)), l)
-        spec_term = nodes.math("POWER", nodes.math("MAXIMUM", nodes.vmath("DOT_PRODUCT", r, eye), 0.0),
-                               spec["shininess"])
+        twice = nodes.math("MULTIPLY", cos_nl, 2.0)
+        r = nodes.vmath("SUBTRACT", nodes.vmath("SCALE", ns, scale=twice), l)  # reflected light
+        r_e = nodes.math("MAXIMUM", nodes.vmath("DOT_PRODUCT", r, eye), 0.0)
+        spec_term = nodes.math("POWER", r_e, spec["shininess"])
         ks = nodes.vmath("SCALE", tuple(spec["ks"]), scale=spec_term)
         kd = nodes.vmath("SCALE", tuple(spec["kd"]), scale=nodes.math("MAXIMUM", cos_nl, 0.0))
         term = nodes.vmath("MULTIPLY", nodes.vmath("ADD", ks, kd), tuple(light["radiance"]))
@@ -283,7 +285,8 @@ def build(node, materials):
         for other in objects[1:]:
             bpy.data.objects.remove(other, do_unlink=True)
         if len(base.data.polygons) == 0:
-            sys.stderr.write("marchlab-blender: note: %s is empty after its Boolean\n" % node["path"])
+            sys.stderr.write("marchlab-blender: note: %s is empty after its Boolean\n"
+                             % node["path"])
     return base
 
 
@@ -342,7 +345,8 @@ def configure(scene, image, threads):
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     if len(argv) != 3:
-        fail("usage: blender -b --factory-startup -P build_scene.py -- scene.json image.exr THREADS")
+        fail("usage: blender -b --factory-startup -P build_scene.py -- scene.json image.exr "
+             "THREADS")
     import json
 
     try:
