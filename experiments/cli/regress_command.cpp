@@ -1,5 +1,6 @@
 #include "experiments/cli/regress_command.h"
 
+#include "experiments/common/format.h"
 #include "experiments/common/run_info.h"
 #include "experiments/common/text_file.h"
 #include "experiments/regress/golden.h"
@@ -202,8 +203,7 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
                                 summary_markdown(a, inv, rows, manifest));
     text_file::write_atomically((fs::path(a.out) / "summary.json").string(), js.dump(2) + "\n");
     if (!failed.empty()) {
-        std::string list;
-        for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+        const std::string list = text_file::join(failed);
         throw CommandError("regression in " + list + " (difference images and summary in " + a.out +
                            ")");
     }

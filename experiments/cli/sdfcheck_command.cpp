@@ -2,6 +2,7 @@
 
 #include "experiments/common/text_file.h"
 
+#include "experiments/common/format.h"
 #include "experiments/common/run_info.h"
 #include "experiments/sdfcheck/sdfcheck.h"
 
@@ -48,8 +49,7 @@ void run_sdfcheck(const SdfcheckArgs& a, const Invocation& inv) {
         throw CommandError(e.what());
     }
     if (!failed.empty()) {
-        std::string list;
-        for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+        const std::string list = text_file::join(failed);
         throw CommandError("over-estimating distance function(s) documented exact or bound: " +
                            list + " (details in " + a.out + ")");
     }

@@ -1,6 +1,7 @@
 #include "experiments/cli/validate_command.h"
 
 #include "experiments/cli/march_options.h"
+#include "experiments/common/format.h"
 #include "experiments/common/run_info.h"
 #include "experiments/render/backend.h"
 #include "experiments/validate/figures.h"
@@ -150,8 +151,7 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
     }
     validate::write_report(run, a.out);
     if (!failed.empty()) {
-        std::string list;
-        for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+        const std::string list = text_file::join(failed);
         throw CommandError("validation failed for " + list + " (details in " + a.out +
                            "/summary.md)");
     }

@@ -86,63 +86,70 @@ Outcome render_cpu(const scene::Scene& s, const Request& req) {
     return out;
 }
 
-Outcome render_embree(const scene::Scene& s, const Request& req) {
+// A reference renderer's outcome: `render(out)` fills out.image (its size set here) and the
+// timings; the progress counter then shows the whole image done.
+template <class Render>
+Outcome reference_outcome(Backend used, const scene::Scene& s, const Request& req, Render render) {
     Outcome out;
-    out.used = Backend::Embree;
+    out.used = used;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
-    try {
-        const auto st = reference::render_embree(s, out.image, req.threads, req.max_distance);
-        out.seconds = st.seconds, out.rays = st.rays;
-    } catch (const reference::UnsupportedScene& e) {
-        throw Unsupported(s.source + ": " + e.what() +
-                          " (the Embree reference renders analytic scenes only)");
-    }
+    render(out);
     if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
     return out;
+}
+
+// Threads, time limit and far cut-off of an external reference (POV-Ray, Blender).
+template <class Options>
+Options external_options(const Request& req) {
+    Options opt;
+    opt.runner.threads = req.threads;
+    opt.runner.timeout_s = req.tool_timeout_s;
+    opt.max_distance = req.max_distance;
+    return opt;
+}
+
+Outcome render_embree(const scene::Scene& s, const Request& req) {
+    return reference_outcome(Backend::Embree, s, req, [&](Outcome& out) {
+        try {
+            const auto st = reference::render_embree(s, out.image, req.threads, req.max_distance);
+            out.seconds = st.seconds, out.rays = st.rays;
+        } catch (const reference::UnsupportedScene& e) {
+            throw Unsupported(s.source + ": " + e.what() +
+                              " (the Embree reference renders analytic scenes only)");
+        }
+    });
 }
 
 Outcome render_povray(const scene::Scene& s, const Request& req) {
-    Outcome out;
-    out.used = Backend::Povray;
-    out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
-    reference::povray::PovrayOptions opt;
-    opt.runner.threads = req.threads;
-    opt.runner.timeout_s = req.tool_timeout_s;
-    opt.max_distance = req.max_distance;
-    try {
-        const auto st = reference::povray::render_povray(s, out.image, opt);
-        out.seconds = st.seconds, out.rays = st.rays;
-    } catch (const reference::povray::Unsupported& e) {
-        throw Unsupported(s.source + ": " + e.what() +
-                          " (the POV-Ray reference renders analytic scenes, smooth blends and "
-                          "perturbed spheres)");
-    } catch (const reference::povray::PovrayError& e) {
-        throw Unsupported(s.source + ": " + e.what());
-    }
-    if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
-    return out;
+    return reference_outcome(Backend::Povray, s, req, [&](Outcome& out) {
+        try {
+            const auto st = reference::povray::render_povray(
+                s, out.image, external_options<reference::povray::PovrayOptions>(req));
+            out.seconds = st.seconds, out.rays = st.rays;
+        } catch (const reference::povray::Unsupported& e) {
+            throw Unsupported(s.source + ": " + e.what() +
+                              " (the POV-Ray reference renders analytic scenes, smooth blends and "
+                              "perturbed spheres)");
+        } catch (const reference::ToolError& e) {
+            throw Unsupported(s.source + ": " + e.what());
+        }
+    });
 }
 
 Outcome render_blender(const scene::Scene& s, const Request& req) {
-    Outcome out;
-    out.used = Backend::Blender;
-    out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
-    reference::blender::BlenderOptions opt;
-    opt.runner.threads = req.threads;
-    opt.runner.timeout_s = req.tool_timeout_s;
-    opt.max_distance = req.max_distance;
-    try {
-        const auto st = reference::blender::render_blender(s, out.image, opt);
-        out.seconds = st.seconds, out.rays = st.rays, out.depth_bound = st.depth_bound;
-        out.tessellation_bound = st.tessellation_bound;
-    } catch (const reference::blender::Unsupported& e) {
-        throw Unsupported(s.source + ": " + e.what() +
-                          " (the Blender reference renders analytic scenes only)");
-    } catch (const reference::ToolError& e) {
-        throw Unsupported(s.source + ": " + e.what());
-    }
-    if (req.pixels_done) req.pixels_done->store(std::int64_t(out.image.pixels()));
-    return out;
+    return reference_outcome(Backend::Blender, s, req, [&](Outcome& out) {
+        try {
+            const auto st = reference::blender::render_blender(
+                s, out.image, external_options<reference::blender::BlenderOptions>(req));
+            out.seconds = st.seconds, out.rays = st.rays, out.depth_bound = st.depth_bound;
+            out.tessellation_bound = st.tessellation_bound;
+        } catch (const reference::blender::Unsupported& e) {
+            throw Unsupported(s.source + ": " + e.what() +
+                              " (the Blender reference renders analytic scenes only)");
+        } catch (const reference::ToolError& e) {
+            throw Unsupported(s.source + ": " + e.what());
+        }
+    });
 }
 
 Outcome render_cuda(const scene::Scene& s, const Request& req) {

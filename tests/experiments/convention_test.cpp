@@ -68,8 +68,6 @@ TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers"
         req.backend = render::parse_backend(name);
         images.push_back(render::render_scene(s, req).image);
     }
-    int base_count = 0;
-    const glm::dvec2 base = centroid(images[0], base_count);
     for (size_t i = 0; i < names.size(); ++i) {
         int count = 0;
         const glm::dvec2 c = centroid(images[i], count);
@@ -87,5 +85,4 @@ TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers"
             if (images[0].mask[p] > 0.5f && images[i].mask[p] > 0.5f)
                 CHECK_THAT(images[i].rgb[3 * p], Catch::Matchers::WithinAbs(0.5, 1e-3));
     }
-    CHECK(base_count > 50);
 }
