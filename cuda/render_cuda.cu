@@ -89,14 +89,43 @@ Device probe() {
     return d;
 }
 
+KernelResources kernel_resources(Block block) {
+    cudaFuncAttributes attr{};
+    check(cudaFuncGetAttributes(&attr, render_kernel), "cudaFuncGetAttributes");
+    KernelResources r;
+    r.registers = attr.numRegs;
+    r.local_bytes = int(attr.localSizeBytes);
+    r.max_block_threads = attr.maxThreadsPerBlock;
+    const int threads = block.x * block.y;
+    if (threads < 1 || threads > r.max_block_threads) return r;
+    check(
+        cudaOccupancyMaxActiveBlocksPerMultiprocessor(&r.blocks_per_sm, render_kernel, threads, 0),
+        "cudaOccupancyMaxActiveBlocksPerMultiprocessor");
+    int sm_threads = 0;
+    check(cudaDeviceGetAttribute(&sm_threads, cudaDevAttrMaxThreadsPerMultiProcessor, 0),
+          "cudaDeviceGetAttribute");
+    // Occupancy counts warps: a block of 48 threads holds two.
+    const int warps = (threads + 31) / 32;
+    r.theoretical_occupancy_pct = 100.0 * r.blocks_per_sm * warps * 32 / sm_threads;
+    return r;
+}
+
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                    const marcher::FrameView& host, Block block) {
     const Device dev = probe();
     if (!dev.available) throw CudaError("CUDA backend: " + dev.description);
+    const std::string shape = std::to_string(block.x) + "x" + std::to_string(block.y);
     if (block.x < 1 || block.y < 1 || block.x * block.y > 1024)
-        throw CudaError("CUDA backend: block " + std::to_string(block.x) + "x" +
-                        std::to_string(block.y) +
+        throw CudaError("CUDA backend: block " + shape +
                         " is not a valid thread block (1 to 1024 threads)");
+    // A block the kernel's registers do not allow fails at launch with "too many resources
+    // requested"; say which limit instead.
+    const KernelResources res = kernel_resources(block);
+    if (block.x * block.y > res.max_block_threads)
+        throw CudaError("CUDA backend: block " + shape + " has " +
+                        std::to_string(block.x * block.y) + " threads; the render kernel uses " +
+                        std::to_string(res.registers) + " registers a thread, so at most " +
+                        std::to_string(res.max_block_threads) + " fit in a block on this GPU");
     const auto t0 = std::chrono::steady_clock::now();
     check(cudaMemcpyToSymbol(c_program, &prog, sizeof(marcher::Program)), "cudaMemcpyToSymbol");
 

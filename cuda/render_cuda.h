@@ -40,6 +40,18 @@ struct Timing {
     double total_ms = 0.0;  // including uploads, downloads, allocation
 };
 
+// The render kernel's resources as the compiler fixed them, and what they allow for one block
+// shape, from the CUDA runtime (cudaFuncGetAttributes, the occupancy API): the theoretical
+// occupancy ncu reports, available where ncu is not. Throws CudaError.
+struct KernelResources {
+    int registers = 0;         // per thread
+    int local_bytes = 0;       // local memory per thread (the marcher's evaluation stack)
+    int max_block_threads = 0; // the largest block this kernel launches with
+    int blocks_per_sm = 0;     // resident blocks of this shape per SM; 0 if it cannot launch
+    double theoretical_occupancy_pct = 0.0; // resident warps over the SM's maximum
+};
+KernelResources kernel_resources(Block block);
+
 // Renders into host planes (the same contract as render_cpu). Throws CudaError.
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                    const marcher::FrameView& host_out, Block block = {});

@@ -56,13 +56,20 @@ if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_subdirectory(fuzz)
 endif()
 
-# GPU against CPU images: skips (exit 77) with the reason where no GPU is usable, as in CI.
+# GPU against CPU images, and the render kernel's resources: each skips (exit 77) with the
+# reason where no GPU is usable, as in CI.
 if(MARCHLAB_HAVE_CUDA)
   add_executable(cuda_gpu_agreement cuda/gpu_agreement_test.cpp)
   target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher)
   target_compile_definitions(cuda_gpu_agreement PRIVATE MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
   set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
+  add_executable(cuda_kernel_resources cuda/kernel_resources_test.cpp)
+  target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher)
+  target_compile_definitions(cuda_kernel_resources PRIVATE
+                             MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
+  set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # Every scene against its golden image (results/golden/, made by marchlab regress --update).

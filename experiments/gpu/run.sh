@@ -2,8 +2,8 @@
 # The GPU half of issue 6, in one go on a machine with an NVIDIA GPU:
 #   1. nvidia-smi (which GPU and driver)                      -> OUTDIR/nvidia-smi.txt
 #   2. build with experiments/build.sh into build-gpu/        -> OUTDIR/build.log
-#   3. the CTest test cuda_gpu_agrees_with_cpu, which must PASS (a skip is a failure here)
-#                                                             -> OUTDIR/test.log
+#   3. the CTest tests cuda_gpu_agrees_with_cpu, which must PASS (a skip is a failure here),
+#      and cuda_kernel_resources (registers, occupancy, refused blocks) -> OUTDIR/test.log
 #   4. marchlab speedup (the paper's Table 1, ncu metrics where ncu is installed)
 #                                                             -> OUTDIR/speedup/, speedup.log
 # Every step runs under `timeout`, sized so that the whole script ends within 8 minutes on one
@@ -59,15 +59,18 @@ fi
 grep -q '^CMAKE_CUDA_COMPILER:.*nvcc' "$build/CMakeCache.txt" ||
     fail "$build was configured without nvcc: no CUDA backend (see $out/build.log)"
 
-# 3. GPU and CPU images agree. ctest counts a skip (exit 77: no usable GPU) as success, so the
-# result line itself must say Passed.
+# 3. GPU and CPU images agree, and the kernel's resources are as the runtime says. ctest counts
+# a skip (exit 77: no usable GPU) as success, so the result line itself must say Passed. Only
+# the agreement gates the table; a resources failure is reported and the run goes on.
 t=$(allow 60)
-log "testing cuda_gpu_agrees_with_cpu (limit ${t}s)"
-timeout "$t" ctest --test-dir "$build" -R '^cuda_gpu_agrees_with_cpu$' --output-on-failure \
-    --timeout "$t" >"$out/test.log" 2>&1 || true
+log "testing cuda_gpu_agrees_with_cpu and cuda_kernel_resources (limit ${t}s)"
+timeout "$t" ctest --test-dir "$build" -R '^cuda_(gpu_agrees_with_cpu|kernel_resources)$' \
+    --output-on-failure --timeout "$t" >"$out/test.log" 2>&1 || true
 if ! grep -Eq 'cuda_gpu_agrees_with_cpu \.+ +Passed' "$out/test.log"; then
     fail "cuda_gpu_agrees_with_cpu did not pass (skipped, failed or missing): see $out/test.log"
 fi
+grep -Eq 'cuda_kernel_resources \.+ +Passed' "$out/test.log" ||
+    log "WARNING: cuda_kernel_resources did not pass: see $out/test.log"
 
 # 4. The speedup table. ncu gets what is left after the CPU rows and GPU timings (about a
 # minute on a 16-core host), so the table is written even when profiling is slow.
