@@ -219,6 +219,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
             } catch (const render::Unsupported& e) {
                 throw CommandError(e.what());
             }
+            row.occupancy = speedup::kernel_occupancy(row.block_x, row.block_y);
             const int left = a.ncu_budget > 0 ? a.ncu_budget - int(ncu_seconds) : a.ncu_timeout;
             if (!ncu.empty() && left < 5) {
                 if (!budget_spent)
@@ -240,9 +241,13 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
                                     ": ncu gave no metrics: " + row.ncu->error);
             }
             if (!a.quiet)
-                std::printf("%dx%d, block %s: kernel %.4f ms median [%.4f, %.4f]%s\n", size, size,
-                            a.blocks[i].c_str(), row.kernel_ms.median(), row.kernel_ms.min(),
-                            row.kernel_ms.max(), row.ncu && row.ncu->ok ? ", ncu ok" : "");
+                std::printf("%dx%d, block %s: kernel %.4f ms median [%.4f, %.4f], %d registers, "
+                            "theoretical occupancy %.1f %%%s\n",
+                            size, size, a.blocks[i].c_str(), row.kernel_ms.median(),
+                            row.kernel_ms.min(), row.kernel_ms.max(),
+                            row.occupancy ? row.occupancy->registers : 0,
+                            row.occupancy ? row.occupancy->theoretical_pct : 0.0,
+                            row.ncu && row.ncu->ok ? ", ncu ok" : "");
             res.gpu.push_back(row);
         }
         rep.sizes.push_back(res);

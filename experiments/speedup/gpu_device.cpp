@@ -25,6 +25,26 @@ GpuDevice probe_gpu() {
     return g;
 }
 
+std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y, std::string* why) {
+#ifdef MARCHLAB_HAVE_CUDA
+    try {
+        if (const cuda_backend::Device d = cuda_backend::probe(); !d.available) {
+            if (why) *why = d.description;
+            return std::nullopt;
+        }
+        const cuda_backend::KernelResources r = cuda_backend::kernel_resources({block_x, block_y});
+        return KernelOccupancy{r.registers, r.local_bytes, r.max_block_threads, r.blocks_per_sm,
+                               r.theoretical_occupancy_pct};
+    } catch (const cuda_backend::CudaError& e) {
+        if (why) *why = e.what();
+    }
+#else
+    (void)block_x, (void)block_y;
+    render::cuda_available(why);
+#endif
+    return std::nullopt;
+}
+
 int fp32_lanes_per_sm(int major, int minor) {
     if (major == 6) return minor == 0 ? 64 : 128;
     if (major == 7) return 64;

@@ -28,7 +28,7 @@ double gflop(const Report& r, const SizeResult& s) {
 // Every quantity of one table row; GPU fields empty for a CPU-only row.
 struct Cells {
     std::string block, gpu_med, gpu_min, gpu_max, vs_serial, vs_parallel, branch, achieved,
-        theoretical, gflops, peak_pct;
+        theoretical, registers, local_bytes, api_occupancy, gflops, peak_pct;
 };
 
 Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
@@ -50,6 +50,11 @@ Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
         c.achieved = fmt("%.2f", g->ncu->achieved_occupancy);
         c.theoretical = fmt("%.2f", g->ncu->theoretical_occupancy);
     }
+    if (g->occupancy) {
+        c.registers = std::to_string(g->occupancy->registers);
+        c.local_bytes = std::to_string(g->occupancy->local_bytes);
+        c.api_occupancy = fmt("%.2f", g->occupancy->theoretical_pct);
+    }
     return c;
 }
 
@@ -66,6 +71,7 @@ std::string to_csv(const Report& r) {
     o << "resolution,block,spp,gpu_kernel_ms_median,gpu_kernel_ms_min,gpu_kernel_ms_max,"
          "cpu_serial_s,cpu_parallel_s,cpu_threads,speedup_vs_serial,speedup_vs_parallel,"
          "branch_efficiency_pct,achieved_occupancy_pct,theoretical_occupancy_pct,"
+         "registers_per_thread,local_bytes_per_thread,api_theoretical_occupancy_pct,"
          "sdf_evaluations,gflop,gpu_gflops,fp32_peak_pct,note\n";
     for (const auto& s : r.sizes) {
         auto row = [&](const GpuRow* g) {
@@ -74,7 +80,8 @@ std::string to_csv(const Report& r) {
               << "," << c.gpu_min << "," << c.gpu_max << "," << fmt("%.4f", s.serial_s.median())
               << "," << fmt("%.4f", s.parallel_s.median()) << "," << r.threads << "," << c.vs_serial
               << "," << c.vs_parallel << "," << c.branch << "," << c.achieved << ","
-              << c.theoretical << "," << s.work.evaluations() << "," << fmt("%.3f", gflop(r, s))
+              << c.theoretical << "," << c.registers << "," << c.local_bytes << ","
+              << c.api_occupancy << "," << s.work.evaluations() << "," << fmt("%.3f", gflop(r, s))
               << "," << c.gflops << "," << c.peak_pct << "," << csv_quote(g ? "" : r.gpu_missing)
               << "\n";
         };
@@ -96,8 +103,8 @@ std::string to_markdown(const Report& r) {
       << "- parameters: `" << r.parameters.dump() << "`\n\n";
     o << "| Resolution | Block | spp | GPU kernel ms, median [min, max] | CPU serial s | CPU "
          "parallel s | Speedup vs serial | Speedup vs parallel | Branch eff. % | A/T occupancy % "
-         "| GFLOP | GFLOP/s | % FP32 peak |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "| Regs, theor. occupancy % (API) | GFLOP | GFLOP/s | % FP32 peak |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : r.sizes) {
         auto row = [&](const GpuRow* g) {
             const Cells c = cells(r, s, g);
@@ -109,6 +116,7 @@ std::string to_markdown(const Report& r) {
               << fmt("%.3f", s.parallel_s.median()) << " | " << dash(c.vs_serial) << " | "
               << dash(c.vs_parallel) << " | " << dash(c.branch) << " | "
               << (c.achieved.empty() ? "-" : c.achieved + "/" + c.theoretical) << " | "
+              << (c.registers.empty() ? "-" : c.registers + ", " + c.api_occupancy) << " | "
               << fmt("%.3f", gflop(r, s)) << " | " << dash(c.gflops) << " | " << dash(c.peak_pct)
               << " |\n";
         };
@@ -154,6 +162,12 @@ nlohmann::json to_json(const Report& r) {
                                          {"theoretical_occupancy_pct",
                                           g.ncu->theoretical_occupancy}}
                         : nlohmann::json{{"error", g.ncu->error}};
+            if (g.occupancy)
+                j["kernel"] = {{"registers_per_thread", g.occupancy->registers},
+                               {"local_bytes_per_thread", g.occupancy->local_bytes},
+                               {"max_block_threads", g.occupancy->max_block_threads},
+                               {"blocks_per_sm", g.occupancy->blocks_per_sm},
+                               {"theoretical_occupancy_pct", g.occupancy->theoretical_pct}};
             gpu.push_back(j);
         }
         sizes.push_back({{"size", s.size},

@@ -4,6 +4,7 @@
 // meta.json (everything, every individual timing included).
 #pragma once
 
+#include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/ncu_profile.h"
 #include "experiments/speedup/timings.h"
 #include "experiments/speedup/work_count.h"
@@ -19,7 +20,8 @@ namespace speedup {
 struct GpuRow {
     int block_x = 8, block_y = 8;
     Timings kernel_ms;
-    std::optional<NcuMetrics> ncu; // absent when ncu was not run
+    std::optional<NcuMetrics> ncu;            // absent when ncu was not run
+    std::optional<KernelOccupancy> occupancy; // registers, occupancy API; absent without a GPU
 };
 
 struct SizeResult {

@@ -4,6 +4,7 @@
 #include "experiments/render/backend.h"
 #include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/ncu_profile.h"
+#include "experiments/speedup/speedup_table.h"
 #include "experiments/speedup/timings.h"
 #include "experiments/speedup/work_count.h"
 #include "marcher/render_cpu.h"
@@ -177,6 +178,47 @@ TEST_CASE("ncu runs as a subprocess under a time limit", "[speedup]") {
     ::unsetenv("SLOW");
     CHECK_FALSE(slow.ok);
     CHECK(slow.error.find("timed out") != std::string::npos);
+}
+
+TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speedup]") {
+    // The GPU half of the table never runs in CI; this row is built by hand so the arithmetic
+    // and formatting of those columns are checked here, against figures worked out by hand.
+    speedup::Report r;
+    r.spp = 8, r.threads = 2, r.flops_per_evaluation = 50, r.fp32_peak_gflops = 1000.0;
+    speedup::SizeResult s;
+    s.size = 64;
+    s.serial_s.samples = {0.8, 0.9, 0.7}; // median 0.8 s
+    s.parallel_s.samples = {0.4};
+    s.work.rays = 1000, s.work.march_evaluations = 3'000'000, s.work.hits = 500'000;
+    speedup::GpuRow g;
+    g.block_x = 16, g.block_y = 4;
+    g.kernel_ms.samples = {3.0, 1.0, 2.0}; // median 2 ms
+    speedup::NcuMetrics m;
+    m.ok = true, m.branch_efficiency = 97.5, m.achieved_occupancy = 30.25,
+    m.theoretical_occupancy = 43.75;
+    g.ncu = m;
+    g.occupancy = speedup::KernelOccupancy{72, 352, 896, 14, 43.75};
+    s.gpu.push_back(g);
+    r.sizes.push_back(s);
+
+    // 6,000,000 evaluations x 50 flops = 0.3 GFLOP in 2 ms = 150 GFLOP/s, 15 % of the peak;
+    // 800 ms / 2 ms = 400x the serial CPU, 400 / 2 = 200x the parallel one.
+    const std::string md = speedup::to_markdown(r);
+    CAPTURE(md);
+    CHECK(md.find("| 64x64 | 16x4 | 8 | 2.0000 [1.0000, 3.0000] | 0.800 | 0.400 | 400.0 | 200.0 "
+                  "| 97.50 | 30.25/43.75 | 72, 43.75 | 0.300 | 150.0 | 15.00 |") !=
+          std::string::npos);
+    const auto csv = lines(speedup::to_csv(r));
+    REQUIRE(csv.size() == 2);
+    CHECK(csv[1] == "64x64,16x4,8,2.0000,1.0000,3.0000,0.8000,0.4000,2,400.0,200.0,97.50,30.25,"
+                    "43.75,72,352,43.75,6000000,0.300,150.0,15.00,");
+    // Every CSV row has the header's column count.
+    CHECK(std::count(csv[0].begin(), csv[0].end(), ',') ==
+          std::count(csv[1].begin(), csv[1].end(), ','));
+    const nlohmann::json j = speedup::to_json(r);
+    CHECK(j["gpu_rows"] == true);
+    CHECK(j["sizes"][0]["gpu"][0]["kernel"]["blocks_per_sm"] == 14);
+    CHECK(j["sizes"][0]["gpu"][0]["kernel_ms_median"] == 2.0);
 }
 
 TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata", "[speedup][cli]") {
