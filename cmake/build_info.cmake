@@ -1,6 +1,6 @@
 # Writes build_info.cpp with the current commit; rewritten only when its text changes, so an
 # unchanged tree does not relink.
-execute_process(COMMAND git -C ${SRC} describe --always --dirty --abbrev=12
+execute_process(COMMAND bash ${SRC}/experiments/common/source_commit.sh ${SRC}
                 OUTPUT_VARIABLE COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT COMMIT)
   set(COMMIT "unknown")

@@ -24,7 +24,7 @@ done
   echo "\`./build/marchlab render scenes/SCENE.json -o results/renders/SCENE.png\`"
   echo "(CPU backend, all threads, precise march preset, the scene file's own size, spp and seed)."
   echo
-  echo "- commit: \`$(git describe --always --dirty --abbrev=12)\`"
+  echo "- commit: \`$(bash experiments/common/source_commit.sh)\`"
   echo "- host: $(hostname), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) hardware threads"
   echo "- date: $(date -u +%Y-%m-%dT%H:%MZ)"
   echo

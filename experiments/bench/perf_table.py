@@ -110,13 +110,14 @@ def fmt_rate(v):
 
 
 def git_describe(root):
+    """The sources' commit, by the one definition every result uses (results/ itself left out)."""
     try:
         return subprocess.run(
-            ["git", "-C", root, "describe", "--always", "--dirty"],
+            ["bash", os.path.join(root, "experiments/common/source_commit.sh"), root],
             capture_output=True, text=True, check=True,
         ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
-        return "unknown (git describe failed)"
+        return "unknown (source_commit.sh failed)"
 
 
 def caches_text(ctx):

@@ -140,7 +140,7 @@ fi
   echo "\`tests/experiments/hardening_test.cpp\`, \`scene_fuzzer_bounded_run\`), and the whole suite also"
   echo "runs under AddressSanitizer + UndefinedBehaviorSanitizer (\`build-asan/\`, \`bash tests/run.sh\`)."
   echo
-  echo "- commit: \`$(git describe --always --dirty --abbrev=12)\`"
+  echo "- commit: \`$(bash experiments/common/source_commit.sh)\`"
   echo "- host: $(hostname), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) hardware threads, $(awk '/MemTotal/ {printf "%.1f GiB", $2 / 1048576}' /proc/meminfo)"
   echo "- date: $(date -u +%Y-%m-%dT%H:%MZ)"
   echo

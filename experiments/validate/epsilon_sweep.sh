@@ -48,7 +48,7 @@ mv "$work/rows.csv" "$out/epsilon.csv"
   echo "Pixel centres, ${size}x${size}, on $scenes."
   echo
   echo "- command: \`bash experiments/validate/epsilon_sweep.sh $build $size\`"
-  echo "- commit: \`$(git describe --always --dirty --abbrev=12)\`"
+  echo "- commit: \`$(bash experiments/common/source_commit.sh)\`"
   echo "- host: $(hostname), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) hardware threads"
   echo "- data: [epsilon.csv](epsilon.csv)"
   echo
