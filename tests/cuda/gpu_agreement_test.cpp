@@ -10,6 +10,7 @@
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
+#include "tests/support/gpu.h"
 
 #include <cmath>
 #include <cstdio>
@@ -58,12 +59,7 @@ bool agree(const std::string& path) {
 } // namespace
 
 int main() {
-    const cuda_backend::Device d = cuda_backend::probe();
-    if (!d.available) {
-        std::printf("SKIP: %s\n", d.description.c_str());
-        return 77;
-    }
-    std::printf("device: %s\n", d.description.c_str());
+    test::gpu_or_skip();
     bool ok = true;
     for (const char* name :
          {"spheres", "primitives", "csg", "smooth", "boxes", "teaser", "clouds", "displacement"})

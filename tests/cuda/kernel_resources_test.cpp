@@ -5,6 +5,7 @@
 #include "cuda/render_cuda.h"
 #include "marcher/compile.h"
 #include "scenes/loader.h"
+#include "tests/support/gpu.h"
 
 #include <cstdio>
 #include <string>
@@ -38,12 +39,7 @@ std::string render_error(cuda_backend::Block block) {
 } // namespace
 
 int main() {
-    const cuda_backend::Device d = cuda_backend::probe();
-    if (!d.available) {
-        std::printf("SKIP: %s\n", d.description.c_str());
-        return 77;
-    }
-    std::printf("device: %s\n", d.description.c_str());
+    test::gpu_or_skip();
     const cuda_backend::KernelResources r = cuda_backend::kernel_resources({8, 8});
     std::printf("render kernel: %d registers, %d bytes local memory a thread, at most %d threads "
                 "a block; 8x8: %d blocks an SM, theoretical occupancy %.2f %%\n",
