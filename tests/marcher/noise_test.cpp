@@ -306,15 +306,54 @@ TEST_CASE("make_perlin_table is fixed by its seed and differs between seeds", "[
     REQUIRE(fixed < 16);
 }
 
-TEST_CASE("make_perlin_table(0) is pinned: every platform builds this table", "[noise]") {
-    // Values recorded from the implementation (g++ 12 and clang 14 agree); a change here
-    // changes every noise image, so it must be deliberate.
-    const PerlinTable t = marcher::make_perlin_table(0);
-    const int first[16] = {83, 238, 247, 140, 21, 9, 80, 64, 209, 128, 105, 205, 207, 222, 10, 73};
-    for (int i = 0; i < 16; ++i) REQUIRE(t.perm[i] == first[i]);
-    std::uint32_t fnv = 2166136261u;
-    for (int i = 0; i < 512; ++i) fnv = (fnv ^ t.perm[i]) * 16777619u;
-    REQUIRE(fnv == 2155137153u);
+namespace {
+
+// Wellons' "lowbias32" as published (https://nullprogram.com/blog/2018/07/31/), written out
+// here rather than taken from rng.h: the hash noise.h documents for its shuffle.
+std::uint32_t lowbias32(std::uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// The documented table: a Fisher-Yates shuffle of the identity, i from 255 down to 1, swapping
+// entries i and j = floor(h (i + 1) / 2^32) with h = hash32(i ^ hash32(seed)); then stored
+// twice.
+PerlinTable documented_table(std::uint32_t seed) {
+    std::array<int, 256> p;
+    for (int i = 0; i < 256; ++i) p[i] = i;
+    for (int i = 255; i >= 1; --i) {
+        const std::uint64_t h = lowbias32(std::uint32_t(i) ^ lowbias32(seed));
+        const int j = int((h * std::uint64_t(i + 1)) / (std::uint64_t(1) << 32));
+        std::swap(p[i], p[j]);
+    }
+    PerlinTable t;
+    for (int i = 0; i < 512; ++i) t.perm[i] = static_cast<unsigned char>(p[i % 256]);
+    return t;
+}
+
+} // namespace
+
+TEST_CASE("make_perlin_table builds the documented shuffle; every platform builds the same",
+          "[noise]") {
+    // rng.h's hash32 is the published lowbias32 (spot values and a sweep).
+    for (std::uint32_t x : {0u, 1u, 2u, 255u, 0x80000000u, 0xdeadbeefu, 0xffffffffu})
+        REQUIRE(marcher::hash32(x) == lowbias32(x));
+    for (std::uint32_t x = 0; x < 4096; ++x)
+        REQUIRE(marcher::hash32(x * 0x9e3779b9u) == lowbias32(x * 0x9e3779b9u));
+    // The table from the documented construction, for several seeds (seed 0 is the default
+    // that every noise image uses, so a change to it must be deliberate).
+    for (std::uint32_t seed : {0u, 1u, 5u, 42u, 12345u, 0xdeadbeefu, 0xffffffffu}) {
+        CAPTURE(seed);
+        const PerlinTable want = documented_table(seed), got = marcher::make_perlin_table(seed);
+        for (int i = 0; i < 512; ++i) {
+            CAPTURE(i, int(got.perm[i]), int(want.perm[i]));
+            REQUIRE(got.perm[i] == want.perm[i]);
+        }
+    }
 }
 
 // --- Perlin noise ----------------------------------------------------------------------------
@@ -388,9 +427,19 @@ TEST_CASE("perlin is deterministic across calls and threads", "[noise]") {
     REQUIRE(main_a == main_b);
     REQUIRE(th1 == main_a);
     REQUIRE(th2 == main_a);
-    // And a few fixed values (recorded), which pin the construction as a whole.
-    REQUIRE(marcher::perlin(t, vec3(0.5f, 0.25f, -1.75f)) == Approx(-0.650957584).margin(1e-6));
-    REQUIRE(marcher::perlin(t, vec3(10.3f, -7.1f, 3.3f)) == Approx(-0.21089375).margin(1e-6));
+    // And a few fixed values against the double reference on the documented table (built in
+    // this file, not by make_perlin_table), which pin the construction as a whole. Margin
+    // 1e-6: frac(p) is exact for these small coordinates, so only the float fade, corner
+    // values (|g . r| <= 2) and seven lerps round, a few ulps of 1 each (sampled worst over
+    // random points below 4e-6 at |p| up to 300, where frac itself loses bits).
+    const PerlinTable doc = documented_table(0);
+    for (const vec3 p : {vec3(0.5f, 0.25f, -1.75f), vec3(10.3f, -7.1f, 3.3f),
+                         vec3(-3.7f, 0.9f, 12.05f), vec3(100.5f, -0.5f, 1.5f)}) {
+        const double want = perlin_ref(doc, dvec3(p)).n;
+        CAPTURE(p.x, p.y, p.z, want);
+        REQUIRE(std::abs(want) > 0.05); // not a value near 0 that any table could give
+        REQUIRE(marcher::perlin(t, p) == Approx(want).margin(1e-6));
+    }
 }
 
 TEST_CASE("perlin's range and spread", "[noise]") {

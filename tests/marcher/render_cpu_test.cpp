@@ -9,6 +9,7 @@
 #include <vector>
 
 using Catch::Matchers::WithinAbs;
+using glm::dvec3;
 
 namespace {
 
@@ -33,6 +34,51 @@ const char* kMixed = R"([
     {"type": "sphere", "radius": 0.6, "transform": {"translate": [-0.8, -0.8, -2]}}]}
 ])";
 
+// Pixel-centre rays derived here, in double, from the documented camera (camera.h): w =
+// unit(lookfrom - lookat), u = unit(vup x w), v = w x u; pixel (i, j) has its centre at
+// (i + 1/2, j + 1/2), x right and y down; the image plane at distance 1 along -w spans
+// tan(vfov / 2) * (aspect, 1). A centre ray hits the sphere iff its closest approach to the
+// centre is below the radius (the centre lies in front of the camera). The marcher accepts
+// d < eps = 1e-5, and float rays deviate by ~1e-7 rad, so a ray whose closest approach is
+// within 1e-4 (0.02 % of the radius, ~0.003 px here) of the radius may go either way; those
+// are counted as ambiguous and not compared. Every other pixel must match exactly.
+struct SilhouetteCheck {
+    int inside = 0, ambiguous = 0, mismatched = 0;
+};
+SilhouetteCheck check_silhouette(const std::vector<float>& mask, int width, int height,
+                                 dvec3 lookfrom, dvec3 lookat, dvec3 vup, double vfov_deg,
+                                 dvec3 centre, double radius) {
+    const dvec3 w = glm::normalize(lookfrom - lookat);
+    const dvec3 u = glm::normalize(glm::cross(vup, w));
+    const dvec3 v = glm::cross(w, u);
+    const double hh = std::tan(0.5 * vfov_deg * M_PI / 180.0), hw = hh * width / height;
+    const double margin = 1e-4;
+    SilhouetteCheck out;
+    for (int j = 0; j < height; ++j) {
+        for (int i = 0; i < width; ++i) {
+            const double sx = (2.0 * (i + 0.5) / width - 1.0) * hw;
+            const double sy = (1.0 - 2.0 * (j + 0.5) / height) * hh;
+            const dvec3 dir = glm::normalize(sx * u + sy * v - w);
+            const dvec3 oc = centre - lookfrom;
+            const double along = glm::dot(oc, dir);
+            const double closest = glm::length(oc - along * dir);
+            const float got = mask[size_t(j) * width + i];
+            if (std::abs(closest - radius) < margin) {
+                ++out.ambiguous;
+                continue;
+            }
+            const bool hit = along > 0.0 && closest < radius;
+            out.inside += hit;
+            CAPTURE(i, j, closest, radius, got);
+            if (got != (hit ? 1.0f : 0.0f)) {
+                ++out.mismatched;
+                FAIL_CHECK("mask disagrees with the analytic sphere");
+            }
+        }
+    }
+    return out;
+}
+
 } // namespace
 
 TEST_CASE("1 and 2 threads give bit-identical images and AOVs", "[render]") {
@@ -46,6 +92,7 @@ TEST_CASE("1 and 2 threads give bit-identical images and AOVs", "[render]") {
     CHECK(a.rgb == b.rgb);
     CHECK(a.z == b.z);
     CHECK(a.normal == b.normal);
+    CHECK(a.mask == b.mask);
     CHECK(a.steps == b.steps);
     CHECK(a.id == b.id);
     CHECK(sa.steps == sb.steps);
@@ -91,12 +138,34 @@ TEST_CASE("AOVs of the pixel-centre ray match the analytic sphere", "[render][ao
     CHECK(img.mask[corner] == 0.0f);
     CHECK(img.z[corner] == marcher::kMissDepth);
     CHECK(img.id[corner] == -1.0f);
-    // Sphere silhouette: radius 0.5 at distance 2 subtends asin(0.25); on a 90-degree, 33-pixel
-    // image (focal length 16.5 pixels) that is a disc of radius ~4.26 pixels.
-    int hits = 0;
-    for (float m : img.mask) hits += m > 0.5f;
-    const double r_px = 16.5 * std::tan(std::asin(0.25));
-    CHECK(std::abs(hits - M_PI * r_px * r_px) < 2.0 * M_PI * r_px);
+    // Sphere silhouette: every pixel-centre ray against the analytic sphere.
+    const SilhouetteCheck sil = check_silhouette(img.mask, 33, 33, dvec3(0.0), dvec3(0, 0, -1),
+                                                 dvec3(0, 1, 0), 90.0, dvec3(0, 0, -2), 0.5);
+    CHECK(sil.mismatched == 0);
+    CHECK(sil.ambiguous <= 2);
+    CHECK(sil.inside > 40); // radius ~4.26 px: ~57 pixels
+}
+
+TEST_CASE("the mask is the analytic sphere's silhouette through every pixel centre",
+          "[render][aov]") {
+    // An oblique, off-axis camera with a non-square image and a narrow vfov: a wrong vfov,
+    // aspect, basis or half-pixel offset moves the silhouette by whole pixels.
+    const std::string text = R"({
+      "camera": {"lookfrom": [0.3, 0.2, 0.5], "lookat": [0.1, -0.1, -2], "vup": [0.1, 1, 0], "vfov": 35},
+      "image": {"width": 64, "height": 40, "spp": 4},
+      "background": {"type": "constant", "color": [0, 0, 0]},
+      "materials": {"white": {"type": "flat", "color": [1, 1, 1]}},
+      "surfaces": [{"type": "sphere", "radius": 0.45, "material": "white", "transform": {"translate": [0.5, 0.05, -2.2]}}]})";
+    const auto prog = test::compile_text(text);
+    Planes img(64, 40);
+    marcher::render_cpu(*prog, marcher::precise_preset(), img.view());
+    const SilhouetteCheck sil =
+        check_silhouette(img.mask, 64, 40, dvec3(0.3, 0.2, 0.5), dvec3(0.1, -0.1, -2),
+                         dvec3(0.1, 1, 0), 35.0, dvec3(0.5, 0.05, -2.2), 0.45);
+    CHECK(sil.mismatched == 0);
+    CHECK(sil.ambiguous <= 3);
+    CHECK(sil.inside > 200);
+    CHECK(sil.inside < 64 * 40 - 200); // the sphere is inside the frame, not filling it
 }
 
 TEST_CASE("misses show the paper's sky gradient", "[render][shading]") {

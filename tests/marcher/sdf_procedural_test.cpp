@@ -90,25 +90,78 @@ TEST_CASE("halving the step leaves the hit mask of displaced spheres unchanged",
     CHECK(differ == 0);
 }
 
-TEST_CASE("the Mandelbulb estimator: positive outside, decreasing toward the set, zero inside",
+namespace {
+
+// The Mandelbulb estimator on the +z axis, re-derived in double. With the code's convention
+// theta = acos(z.z / r), phi = atan2(z.y, z.x), a point z = (0, 0, s) with s > 0 has theta = 0,
+// so z^n = r^n (sin(n theta) cos(n phi), sin(n theta) sin(n phi), cos(n theta)) = (0, 0, s^n):
+// for c = (0, 0, c) with c > 0 the orbit stays on the positive z axis and the map is the real
+// s <- s^n + c, with dr <- n s^(n-1) dr + 1 from dr = 1 and s_0 = c. The loop is the
+// documented one: stop once s > bailout or after `iterations` steps; DE = 0.5 ln(s) s / dr.
+double axis_estimate(double c, double n, int iterations, double bailout) {
+    double s = c, dr = 1.0;
+    for (int i = 0; i < iterations && s <= bailout; ++i) {
+        dr = n * std::pow(s, n - 1.0) * dr + 1.0;
+        s = std::pow(s, n) + c;
+    }
+    return 0.5 * std::log(s) * s / dr;
+}
+
+} // namespace
+
+TEST_CASE("the Mandelbulb: the outer ball's distance, and the estimator on the z axis",
           "[procedural]") {
-    // Far outside, the estimate is positive and close to the distance to the set (radius ~1.1).
-    for (float r : {3.0f, 5.0f, 10.0f}) {
-        const float d = marcher::sdMandelbulb(
-            glm::vec3(0.3f, 0.2f, 1.0f) * (r / glm::length(glm::vec3(0.3f, 0.2f, 1.0f))), 8, 10, 2);
-        CAPTURE(r, d);
-        CHECK(d > 0.0f);
-        CHECK(d < r);
+    // Outside the ball of radius r_set + 1/2 the code returns the distance to the ball that
+    // holds the set, r_set = 2^(1/(n-1)): for |c| > r_set, |c|^n - |c| > |c| (as |c|^(n-1) > 2),
+    // so the orbit grows without bound. For n = 8 that is |p| - 2^(1/7).
+    const double r_set = std::pow(2.0, 1.0 / 7.0); // 1.1040895
+    for (float r : {1.7f, 3.0f, 5.0f, 10.0f}) {
+        for (const glm::vec3 dir :
+             {glm::vec3(0.3f, 0.2f, 1.0f), glm::vec3(-1.0f, 0.5f, 0.1f), glm::vec3(0, 0, -1)}) {
+            const glm::vec3 p = glm::normalize(dir) * r;
+            const float d = marcher::sdMandelbulb(p, 8, 10, 2);
+            CAPTURE(r, p.x, p.y, p.z, d);
+            // 1e-5: |p| is r to a few float ulps (<= 4e-6 at r = 10)
+            CHECK_THAT(d, WithinAbs(double(r) - r_set, 1e-5));
+        }
     }
-    // Along a ray toward the origin, the estimate decreases while it stays outside.
-    float previous = 1e9f;
-    for (float r = 4.0f; r > 1.3f; r -= 0.1f) {
-        const float d =
-            marcher::sdMandelbulb(glm::normalize(glm::vec3(0.4f, -0.3f, 0.8f)) * r, 8, 10, 2);
-        CAPTURE(r, d);
-        CHECK(d < previous);
-        previous = d;
+    // Power 4: r_set = 2^(1/3).
+    CHECK_THAT(marcher::sdMandelbulb(glm::vec3(0, 4, 0), 4, 10, 2),
+               WithinAbs(4.0 - std::cbrt(2.0), 1e-5));
+
+    // Inside that ball, the estimator itself. On the +z axis the orbit is real (see
+    // axis_estimate), so the estimate must match the double iteration. Tolerance: relative
+    // 1e-5. The float code rounds s and dr by ~6e-8 per operation and, on the axis, computes
+    // z^n as s^n * (0, 0, cos 0) with noise_sin's cos 0 exact to 1e-7; an error in s is carried
+    // on by the factor n s^(n-1), the same factor that builds dr, so the relative error of
+    // s / dr grows by a few float ulps per iteration (~1e-6 after 10; measured at most 4e-7),
+    // and no final s is near 1, where ln(s) would turn an absolute error into a large relative
+    // one. Changing the map, the derivative's recurrence, its start or the formula's 0.5 moves
+    // these values by far more. c from 0.66 (an orbit lingering near the parabolic point of
+    // s^8 + c, still below the bailout after 10 iterations: s = 0.83, a negative estimate) to
+    // 1.58 (escape after one iteration), with 2 to 7 iterations between.
+    int estimated = 0;
+    double previous = -1.0;
+    for (double c = 0.66; c < 1.6; c += 0.02) {
+        const float z = float(c);
+        const double want = axis_estimate(double(z), 8.0, 10, 2.0);
+        const float got = marcher::sdMandelbulb(glm::vec3(0.0f, 0.0f, z), 8, 10, 2);
+        CAPTURE(c, z, got, want);
+        CHECK_THAT(got, Catch::Matchers::WithinRel(want, 1e-5));
+        CHECK(want > previous); // farther out along the axis, a larger estimate (a sanity check
+                                // of the reference)
+        previous = want;
+        ++estimated;
     }
+    CHECK(estimated > 40);
+    // Exactly one escape step at c = 1.5: s = 1.5^8 + 1.5 = 27.12890625, dr = 8 * 1.5^7 + 1
+    // = 137.6875, so DE = 0.5 ln(27.12890625) 27.12890625 / 137.6875.
+    CHECK_THAT(
+        marcher::sdMandelbulb(glm::vec3(0, 0, 1.5f), 8, 10, 2),
+        Catch::Matchers::WithinRel(0.5 * std::log(27.12890625) * 27.12890625 / 137.6875, 1e-5));
+    // Orbits that stay bounded (c below the parabolic point 8^(-1/7) - 8^(-8/7) = 0.650 of
+    // s^8 + c) end below 1: a negative estimate, as documented.
+    CHECK(marcher::sdMandelbulb(glm::vec3(0, 0, 0.5f), 8, 10, 2) < 0.0f);
     // The origin and points near it never escape: inside the set.
     CHECK(marcher::sdMandelbulb(glm::vec3(0.0f), 8, 10, 2) <= 0.0f);
     CHECK(marcher::sdMandelbulb(glm::vec3(0.1f, -0.05f, 0.08f), 8, 10, 2) <= 0.0f);
