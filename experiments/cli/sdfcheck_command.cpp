@@ -61,9 +61,11 @@ void add_sdfcheck_command(CLI::App& app, const Invocation& inv) {
     auto args = std::make_shared<SdfcheckArgs>();
     CLI::App* cmd = app.add_subcommand(
         "sdfcheck",
-        "Check every SDF primitive and CSG operator of the marcher against the true Euclidean "
-        "distance on points around its surface (exact / bound / violation) and write a "
-        "markdown report; fails if a function documented exact or bound over-estimates");
+        "Check every analytic SDF primitive, the perturbed sphere and every CSG operator of the "
+        "marcher against the true Euclidean distance on points around its surface (exact / "
+        "bound / violation) and write a markdown report; fails if a function documented exact "
+        "or bound over-estimates (the Perlin sphere and the Mandelbulb have no true distance "
+        "to compare with)");
     cmd->add_option("--samples", args->options.samples, "Points per function")
         ->check(CLI::Range(1, 10000000))
         ->capture_default_str();
