@@ -40,16 +40,15 @@ struct DeviceBuffer {
     }
 };
 
-struct Events {
-    cudaEvent_t start = nullptr, stop = nullptr;
-    Events() {
-        check(cudaEventCreate(&start), "cudaEventCreate");
-        check(cudaEventCreate(&stop), "cudaEventCreate");
+// One CUDA event, destroyed on every path (also when its partner's creation throws).
+struct Event {
+    cudaEvent_t e = nullptr;
+    Event() { check(cudaEventCreate(&e), "cudaEventCreate"); }
+    ~Event() {
+        if (e) cudaEventDestroy(e);
     }
-    ~Events() {
-        if (start) cudaEventDestroy(start);
-        if (stop) cudaEventDestroy(stop);
-    }
+    Event(const Event&) = delete;
+    Event& operator=(const Event&) = delete;
 };
 
 __global__ void render_kernel(marcher::MarchParams mp, marcher::FrameView out, bool aovs) {
@@ -74,15 +73,21 @@ Device probe() {
         d.description = "no CUDA GPU present";
         return d;
     }
+    // Never throws: a device that cannot even be queried is "not available", with the reason.
     cudaDeviceProp p{};
-    check(cudaGetDeviceProperties(&p, 0), "cudaGetDeviceProperties");
     int driver = 0;
-    cudaDriverGetVersion(&driver);
+    cudaError_t q = cudaGetDeviceProperties(&p, 0);
+    if (q == cudaSuccess) q = cudaDriverGetVersion(&driver);
+    // cudaDeviceProp lost clockRate in CUDA 13; the attribute remains.
+    if (q == cudaSuccess) q = cudaDeviceGetAttribute(&d.clock_khz, cudaDevAttrClockRate, 0);
+    if (q != cudaSuccess) {
+        d.description =
+            std::string("CUDA GPU present but not usable (") + cudaGetErrorString(q) + ")";
+        return d;
+    }
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s, compute %d.%d, %d SMs, driver %d.%d", p.name, p.major,
                   p.minor, p.multiProcessorCount, driver / 1000, (driver % 1000) / 10);
-    // cudaDeviceProp lost clockRate in CUDA 13; the attribute remains.
-    check(cudaDeviceGetAttribute(&d.clock_khz, cudaDevAttrClockRate, 0), "cudaDeviceGetAttribute");
     d.sm_count = p.multiProcessorCount, d.cc_major = p.major, d.cc_minor = p.minor;
     d.available = true;
     d.description = buf;
@@ -153,14 +158,14 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
     const dim3 threads(unsigned(block.x), unsigned(block.y));
     const dim3 grid(unsigned((host.width + block.x - 1) / block.x),
                     unsigned((host.height + block.y - 1) / block.y));
-    Events ev;
-    check(cudaEventRecord(ev.start), "cudaEventRecord");
+    Event start, stop;
+    check(cudaEventRecord(start.e), "cudaEventRecord");
     render_kernel<<<grid, threads>>>(mp, dev_out, host.wants_aovs());
     check(cudaGetLastError(), "render kernel launch");
-    check(cudaEventRecord(ev.stop), "cudaEventRecord");
-    check(cudaEventSynchronize(ev.stop), "render kernel");
+    check(cudaEventRecord(stop.e), "cudaEventRecord");
+    check(cudaEventSynchronize(stop.e), "render kernel");
     float ms = 0.0f;
-    check(cudaEventElapsedTime(&ms, ev.start, ev.stop), "cudaEventElapsedTime");
+    check(cudaEventElapsedTime(&ms, start.e, stop.e), "cudaEventElapsedTime");
 
     rgb.download(host.rgb), z.download(host.z), normal.download(host.normal);
     mask.download(host.mask), steps.download(host.steps), id.download(host.id);

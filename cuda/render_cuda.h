@@ -14,6 +14,11 @@
 
 namespace cuda_backend {
 
+// Why there is no CUDA backend in a build configured without nvcc (render_cuda.cu is then not
+// compiled, but this header still is).
+inline constexpr const char* kNotBuilt =
+    "this build has no CUDA backend (nvcc was not found when it was configured)";
+
 class CudaError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
@@ -28,7 +33,7 @@ struct Device {
     int cc_major = 0, cc_minor = 0;
 };
 
-// Whether a CUDA device can be used, and which (device 0).
+// Whether a CUDA device can be used, and which (device 0). Never throws.
 Device probe();
 
 struct Block {

@@ -1,6 +1,15 @@
 # Independent reference renderers. They read scenes/ and write experiments/image/, and never
 # include marcher/. POV-Ray and Blender are external programs (`povray`, `blender`, found on
 # PATH at run time), so their exporters and runners need nothing at build time.
+
+# Running external programs under a time limit: the references', and ncu's and the plot's for
+# marchlab speedup, which the minimal build (CMakeLists.txt) also has.
+add_library(marchlab_run_program STATIC common/run_program.cpp common/work_dir.cpp)
+target_include_directories(marchlab_run_program PUBLIC ${PROJECT_SOURCE_DIR})
+if(MARCHLAB_MINIMAL)
+  return()
+endif()
+
 find_package(embree 3 REQUIRED)
 
 # Blender's scene builder is built into marchlab as a string, so the binary works from any
@@ -17,8 +26,6 @@ add_library(marchlab_reference STATIC
   embree/solid.cpp
   embree/tracer.cpp
   embree/render_embree.cpp
-  common/run_program.cpp
-  common/work_dir.cpp
   povray/sdl_writer.cpp
   povray/povray_runner.cpp
   povray/render_povray.cpp
@@ -27,4 +34,5 @@ add_library(marchlab_reference STATIC
   blender/render_blender.cpp)
 target_include_directories(marchlab_reference PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(marchlab_reference PUBLIC marchlab_scenes marchlab_image glm::glm TBB::tbb embree)
+target_link_libraries(marchlab_reference PUBLIC marchlab_run_program marchlab_scenes marchlab_image
+                      glm::glm TBB::tbb embree)

@@ -3,7 +3,6 @@
 #include "experiments/cli/march_options.h"
 #include "experiments/common/run_info.h"
 #include "experiments/common/text_file.h"
-#include "experiments/render/backend.h"
 #include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/measure.h"
 #include "experiments/speedup/ncu_profile.h"
@@ -37,6 +36,7 @@ struct SpeedupArgs {
     int ncu_timeout = 120;
     int ncu_budget = 0; // seconds for all ncu runs together; 0: no limit
     bool no_ncu = false;
+    bool no_plot = false;
     MarchOptions march;
     bool quiet = false;
 };
@@ -62,8 +62,8 @@ std::string utc_now() {
 }
 
 // The march options as typed on this command line, whatever add_march_options defines (found
-// by adding them to a scratch App), to hand on to `marchlab render` so that the profiled run
-// marches exactly as the timed one.
+// by adding them to a scratch App), to hand on to the profiled run so that it marches exactly
+// as the timed one.
 std::vector<std::string> typed_march_options(const CLI::App& cmd) {
     CLI::App scratch;
     MarchOptions unused;
@@ -81,50 +81,79 @@ std::vector<std::string> typed_march_options(const CLI::App& cmd) {
     return out;
 }
 
-// The `marchlab render` arguments of one GPU configuration.
-std::vector<std::string> render_args(const SpeedupArgs& a, const std::vector<std::string>& march,
-                                     int size, const std::string& block, const std::string& png) {
-    const std::string n = std::to_string(size);
-    std::vector<std::string> args = {
-        a.scene, "--backend",           "cuda",    "--width", n,    "--height", n,
-        "--spp", std::to_string(a.spp), "--block", block,     "-q", "-o",       png};
+// The arguments of the run ncu profiles for one GPU configuration: this command itself on that
+// one configuration, GPU only (no CPU rows, ncu or plot), into a scratch directory. Its first
+// render_kernel launch is the one profiled.
+std::vector<std::string> profile_args(const SpeedupArgs& a, const std::vector<std::string>& march,
+                                      int size, const std::string& block,
+                                      const std::string& scratch) {
+    std::vector<std::string> args = {"speedup",  a.scene,     "--sizes",    std::to_string(size),
+                                     "--blocks", block,       "--spp",      std::to_string(a.spp),
+                                     "--runs",   "1",         "--cpu-runs", "0",
+                                     "--no-ncu", "--no-plot", "-q",         "--out",
+                                     scratch};
     args.insert(args.end(), march.begin(), march.end());
     return args;
 }
 
-void write_outputs(const speedup::Report& rep, const std::string& out, bool quiet,
+// speedup.png from table.csv, drawn under a temporary name and renamed into place; a failure
+// is a note (and a warning), not an error.
+void draw_plot(const std::string& csv, const std::string& out, std::vector<std::string>& notes) {
+    std::error_code ec;
+    const std::string png = (fs::path(out) / "speedup.png").string();
+    const std::string tmp_png =
+        (fs::path(out) / ("speedup.tmp-" + std::to_string(::getpid()) + ".png")).string();
+    // The python3 on PATH first (a GPU machine's may be the only one with matplotlib), then
+    // Debian's (a venv on PATH may lack it).
+    std::string failures;
+    bool drawn = false;
+    for (const std::string python : {"python3", "/usr/bin/python3"}) {
+        const auto r = reference::run_program({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
+        if (r.status == 0 && fs::exists(tmp_png)) {
+            drawn = true;
+            break;
+        }
+        failures += (failures.empty() ? "" : "; ") + python + ": " + r.output.substr(0, 200);
+    }
+    if (drawn) {
+        fs::rename(tmp_png, png, ec);
+        if (ec) notes.push_back("speedup.png: cannot rename into place (" + ec.message() + ")");
+    } else {
+        fs::remove(tmp_png, ec);
+        notes.push_back("speedup.png not drawn: " + std::string(MARCHLAB_SPEEDUP_PLOT) +
+                        " failed (" + failures + ")");
+        std::fprintf(stderr, "marchlab: warning: %s\n", notes.back().c_str());
+    }
+}
+
+void write_outputs(const speedup::Report& rep, const std::string& out, bool quiet, bool no_plot,
                    std::vector<std::string>& notes) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw CommandError(out + ": cannot create the output directory (" + ec.message() + ")");
     const std::string csv = (fs::path(out) / "table.csv").string();
     text_file::write_atomically(csv, to_csv(rep));
-
-    // The plot reads table.csv; it is drawn under a temporary name and renamed into place.
-    const std::string png = (fs::path(out) / "speedup.png").string();
-    const std::string tmp_png =
-        (fs::path(out) / ("speedup.tmp-" + std::to_string(::getpid()) + ".png")).string();
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const auto r = reference::run_program({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
-    if (r.status == 0 && fs::exists(tmp_png)) {
-        fs::rename(tmp_png, png, ec);
-        if (ec) notes.push_back("speedup.png: cannot rename into place (" + ec.message() + ")");
+    if (no_plot) {
+        notes.push_back("speedup.png not drawn (--no-plot)");
+        fs::remove(fs::path(out) / "speedup.png", ec); // a stale plot would not match the table
     } else {
-        fs::remove(tmp_png, ec);
-        notes.push_back("speedup.png not drawn: " + python + " " + MARCHLAB_SPEEDUP_PLOT +
-                        " failed (" + r.output.substr(0, 300) + ")");
-        std::fprintf(stderr, "marchlab: warning: %s\n", notes.back().c_str());
+        draw_plot(csv, out, notes);
     }
     speedup::Report final_rep = rep;
     final_rep.notes = notes;
     text_file::write_atomically((fs::path(out) / "table.md").string(), to_markdown(final_rep));
     text_file::write_atomically((fs::path(out) / "meta.json").string(),
                                 to_json(final_rep).dump(2) + "\n");
-    if (!quiet) std::printf("wrote %s/{table.md,table.csv,speedup.png,meta.json}\n", out.c_str());
+    if (!quiet)
+        std::printf("wrote %s/{table.md,table.csv,%smeta.json}\n", out.c_str(),
+                    no_plot ? "" : "speedup.png,");
 }
 
 void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_args,
                  const Invocation& inv) {
+    // Progress reaches a log line by line, so a run stopped by a time limit still shows how far
+    // it got.
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     // Every argument is checked before any work, so a bad one writes nothing.
     std::vector<Block> blocks;
     for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
@@ -177,10 +206,10 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     if (!gpu.available && !a.quiet) std::fprintf(stderr, "marchlab: %s\n", rep.gpu_missing.c_str());
 
     const std::string self = fs::read_symlink("/proc/self/exe").string();
-    const std::string profile_png =
-        (fs::temp_directory_path() / ("marchlab-ncu-" + std::to_string(::getpid()) + ".png"))
-            .string();
+    const std::string profile_dir =
+        (fs::temp_directory_path() / ("marchlab-ncu-" + std::to_string(::getpid()))).string();
     double ncu_seconds = 0.0; // spent so far, against --ncu-budget
+    std::vector<std::string> gpu_failures;
     bool budget_spent = false;
     for (const int size : a.sizes) {
         scene::Scene s = base;
@@ -190,20 +219,20 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
         res.size = size;
         std::unique_ptr<marcher::Program> prog;
         try {
-            prog = marcher::compile(s);
+            prog = marcher::compile(s, {.bounds = mp.bounds, .clip = mp.clip});
+        } catch (const marcher::CompileError& e) {
+            throw CommandError(e.what());
+        }
+        res.work = speedup::count_work(*prog, mp);
+        if (a.cpu_runs > 0) {
             std::int64_t steps = 0;
-            res.serial_s = speedup::time_cpu(s, mp, 1, a.cpu_runs, &steps);
-            res.parallel_s = speedup::time_cpu(s, mp, 0, a.cpu_runs);
-            res.work = speedup::count_work(*prog, mp);
+            res.serial_s = speedup::time_cpu(*prog, mp, 1, a.cpu_runs, &steps);
+            res.parallel_s = speedup::time_cpu(*prog, mp, 0, a.cpu_runs);
             if (res.work.march_evaluations != steps)
                 notes.push_back(std::to_string(size) + "^2: the work count's " +
                                 std::to_string(res.work.march_evaluations) +
                                 " march evaluations differ from the renderer's " +
                                 std::to_string(steps) + " steps");
-        } catch (const marcher::CompileError& e) {
-            throw CommandError(e.what());
-        } catch (const render::Unsupported& e) {
-            throw CommandError(e.what());
         }
         rep.flops_per_evaluation = speedup::flops_per_evaluation(*prog);
         if (!a.quiet)
@@ -214,10 +243,15 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
         for (size_t i = 0; gpu.available && i < blocks.size(); ++i) {
             speedup::GpuRow row;
             row.block_x = blocks[i].x, row.block_y = blocks[i].y;
+            // A CUDA error in one configuration costs that row, not the other measurements.
             try {
-                row.kernel_ms = speedup::time_gpu(s, mp, row.block_x, row.block_y, a.runs);
-            } catch (const render::Unsupported& e) {
-                throw CommandError(e.what());
+                row.kernel_ms = speedup::time_gpu(*prog, mp, row.block_x, row.block_y, a.runs);
+            } catch (const speedup::GpuError& e) {
+                gpu_failures.push_back(std::to_string(size) + "^2 " + a.blocks[i] + ": " +
+                                       e.what());
+                notes.push_back("GPU row missing, " + gpu_failures.back());
+                std::fprintf(stderr, "marchlab: %s\n", notes.back().c_str());
+                continue;
             }
             row.occupancy = speedup::kernel_occupancy(row.block_x, row.block_y);
             const int left = a.ncu_budget > 0 ? a.ncu_budget - int(ncu_seconds) : a.ncu_timeout;
@@ -230,12 +264,10 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
             } else if (!ncu.empty()) {
                 const auto t0 = std::chrono::steady_clock::now();
                 row.ncu = speedup::profile_render(
-                    ncu, self, render_args(a, march_args, size, a.blocks[i], profile_png),
+                    ncu, self, profile_args(a, march_args, size, a.blocks[i], profile_dir),
                     std::min(a.ncu_timeout, left));
                 ncu_seconds +=
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                std::error_code ec;
-                fs::remove(profile_png, ec);
                 if (!row.ncu->ok)
                     notes.push_back(std::to_string(size) + "^2 " + a.blocks[i] +
                                     ": ncu gave no metrics: " + row.ncu->error);
@@ -252,11 +284,18 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
         }
         rep.sizes.push_back(res);
     }
+    std::error_code ec;
+    fs::remove_all(profile_dir, ec);
     try {
-        write_outputs(rep, a.out, a.quiet, notes);
+        write_outputs(rep, a.out, a.quiet, a.no_plot, notes);
     } catch (const std::runtime_error& e) {
         throw CommandError(e.what());
     }
+    if (!gpu_failures.empty())
+        throw CommandError(std::to_string(gpu_failures.size()) +
+                           " GPU configuration(s) failed (the table's notes say which and why), "
+                           "the first: " +
+                           gpu_failures.front());
 }
 
 } // namespace
@@ -282,12 +321,14 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
         ->check(CLI::Range(1, 65536))
         ->capture_default_str();
     cmd->add_option("--runs", args->runs,
-                    "Timed GPU renders per configuration, after one warm-up (median reported)")
+                    "Timed GPU renders per configuration, after 250 ms of warm-up renders (median "
+                    "reported)")
         ->check(CLI::Range(1, 10000))
         ->capture_default_str();
     cmd->add_option("--cpu-runs", args->cpu_runs,
-                    "Timed CPU renders per resolution and thread count (median reported)")
-        ->check(CLI::Range(1, 1000))
+                    "Timed CPU renders per resolution and thread count (median reported; 0: no "
+                    "CPU timings, GPU rows only)")
+        ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--ncu-timeout", args->ncu_timeout, "Seconds allowed for each ncu run")
         ->check(CLI::Range(1, 3600))
@@ -298,6 +339,7 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
         ->check(CLI::Range(0, 86400))
         ->capture_default_str();
     cmd->add_flag("--no-ncu", args->no_ncu, "Skip branch efficiency and occupancy (ncu)");
+    cmd->add_flag("--no-plot", args->no_plot, "Write no speedup.png (no Python needed)");
     add_march_options(cmd, args->march);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
     cmd->callback([args, cmd, inv] { run_speedup(*args, typed_march_options(*cmd), inv); });

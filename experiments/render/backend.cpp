@@ -7,9 +7,7 @@
 #include "reference/embree/render_embree.h"
 #include "reference/povray/render_povray.h"
 
-#ifdef MARCHLAB_HAVE_CUDA
 #include "cuda/render_cuda.h"
-#endif
 
 namespace render {
 
@@ -46,8 +44,7 @@ bool cuda_available(std::string* description) {
     if (description) *description = d.description;
     return d.available;
 #else
-    if (description)
-        *description = "this build has no CUDA backend (nvcc was not found when it was configured)";
+    if (description) *description = cuda_backend::kNotBuilt;
     return false;
 #endif
 }

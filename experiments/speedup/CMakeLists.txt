@@ -3,7 +3,10 @@
 add_library(marchlab_speedup STATIC gpu_device.cpp measure.cpp ncu_profile.cpp
             speedup_table.cpp timings.cpp work_count.cpp)
 target_include_directories(marchlab_speedup PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_speedup PUBLIC marchlab_backends marchlab_marcher TBB::tbb
+target_link_libraries(marchlab_speedup PUBLIC marchlab_marcher marchlab_run_program TBB::tbb
                       nlohmann_json::nlohmann_json)
+if(MARCHLAB_HAVE_CUDA)
+  target_link_libraries(marchlab_speedup PUBLIC marchlab_cuda)
+endif()
 target_compile_definitions(marchlab_speedup PUBLIC
   MARCHLAB_SPEEDUP_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/speedup_plot.py")

@@ -1,26 +1,18 @@
 #include "experiments/speedup/gpu_device.h"
 
-#include "experiments/render/backend.h"
-
-#ifdef MARCHLAB_HAVE_CUDA
 #include "cuda/render_cuda.h"
-#endif
 
 namespace speedup {
 
 GpuDevice probe_gpu() {
     GpuDevice g;
 #ifdef MARCHLAB_HAVE_CUDA
-    try {
-        const cuda_backend::Device d = cuda_backend::probe();
-        g.available = d.available, g.description = d.description;
-        g.sm_count = d.sm_count, g.clock_khz = d.clock_khz;
-        g.cc_major = d.cc_major, g.cc_minor = d.cc_minor;
-    } catch (const cuda_backend::CudaError& e) {
-        g.description = e.what();
-    }
+    const cuda_backend::Device d = cuda_backend::probe();
+    g.available = d.available, g.description = d.description;
+    g.sm_count = d.sm_count, g.clock_khz = d.clock_khz;
+    g.cc_major = d.cc_major, g.cc_minor = d.cc_minor;
 #else
-    render::cuda_available(&g.description);
+    g.description = cuda_backend::kNotBuilt;
 #endif
     return g;
 }
@@ -40,7 +32,7 @@ std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y, std::s
     }
 #else
     (void)block_x, (void)block_y;
-    render::cuda_available(why);
+    if (why) *why = cuda_backend::kNotBuilt;
 #endif
     return std::nullopt;
 }

@@ -1,37 +1,63 @@
 #include "experiments/speedup/measure.h"
 
-#include "experiments/render/backend.h"
+#include "marcher/render_cpu.h"
 
-#include <cmath>
+#include "cuda/render_cuda.h"
+
+#include <vector>
 
 namespace speedup {
+namespace {
 
-Timings time_cpu(const scene::Scene& s, const marcher::MarchParams& mp, int threads, int runs,
-                 std::int64_t* steps) {
-    render::Request req;
-    req.backend = render::Backend::Cpu;
-    req.march = mp;
-    req.threads = threads;
+// A colour plane for the program's image, and the view the renderers write through.
+struct ColourPlane {
+    std::vector<float> rgb;
+    marcher::FrameView view;
+    explicit ColourPlane(const marcher::Program& prog)
+        : rgb(3 * size_t(prog.camera.width) * size_t(prog.camera.height)) {
+        view.width = prog.camera.width, view.height = prog.camera.height, view.rgb = rgb.data();
+    }
+};
+
+} // namespace
+
+Timings time_cpu(const marcher::Program& prog, const marcher::MarchParams& mp, int threads,
+                 int runs, std::int64_t* steps) {
+    ColourPlane plane(prog);
+    marcher::CpuOptions opt;
+    opt.threads = threads;
     Timings t;
     for (int i = 0; i < runs; ++i) {
-        const render::Outcome o = render::render_scene(s, req);
-        t.samples.push_back(o.seconds);
-        // Outcome keeps the mean; the product is an integer well inside double's exact range.
-        if (steps) *steps = std::llround(o.mean_steps * double(o.rays));
+        const marcher::RenderStats st = marcher::render_cpu(prog, mp, plane.view, opt);
+        t.samples.push_back(st.seconds);
+        if (steps) *steps = st.steps;
     }
     return t;
 }
 
-Timings time_gpu(const scene::Scene& s, const marcher::MarchParams& mp, int block_x, int block_y,
-                 int runs) {
-    render::Request req;
-    req.backend = render::Backend::Cuda;
-    req.march = mp;
-    req.block_x = block_x, req.block_y = block_y;
-    render::render_scene(s, req);
-    Timings t;
-    for (int i = 0; i < runs; ++i) t.samples.push_back(render::render_scene(s, req).kernel_ms);
-    return t;
+Timings time_gpu(const marcher::Program& prog, const marcher::MarchParams& mp, int block_x,
+                 int block_y, int runs) {
+#ifdef MARCHLAB_HAVE_CUDA
+    ColourPlane plane(prog);
+    const cuda_backend::Block block{block_x, block_y};
+    try {
+        // Warm-up: module loading, and an idle GPU's clock ramp (an H100 idles at a few hundred
+        // MHz), which one small render does not outlast.
+        const auto t0 = std::chrono::steady_clock::now();
+        do {
+            cuda_backend::render_cuda(prog, mp, plane.view, block);
+        } while (std::chrono::steady_clock::now() - t0 < kGpuWarmup);
+        Timings t;
+        for (int i = 0; i < runs; ++i)
+            t.samples.push_back(cuda_backend::render_cuda(prog, mp, plane.view, block).kernel_ms);
+        return t;
+    } catch (const cuda_backend::CudaError& e) {
+        throw GpuError(e.what());
+    }
+#else
+    (void)prog, (void)mp, (void)block_x, (void)block_y, (void)runs;
+    throw GpuError(std::string("CUDA backend: ") + cuda_backend::kNotBuilt);
+#endif
 }
 
 } // namespace speedup

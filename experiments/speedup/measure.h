@@ -1,24 +1,37 @@
-// The timed runs of the speedup table, through the same render::render_scene entry point the
-// render command uses: the CPU marcher with 1 thread (the paper's serial baseline) or all
-// threads, and the CUDA kernel alone (CUDA events around the launch) for one thread block.
+// The timed runs of the speedup table, straight on the renderers the render command uses
+// (marcher::render_cpu, cuda_backend::render_cuda), so the table needs no image or reference
+// library: the CPU marcher with 1 thread (the paper's serial baseline) or all threads, and the
+// CUDA kernel alone (CUDA events around the launch) for one thread block. Colour only, as the
+// paper timed it.
 #pragma once
 
 #include "experiments/speedup/timings.h"
 #include "marcher/march.h"
-#include "scenes/scene_desc.h"
+#include "marcher/program.h"
 
+#include <chrono>
 #include <cstdint>
+#include <stdexcept>
 
 namespace speedup {
 
+// A GPU render failed (no device, a bad block, a CUDA error): one line saying why.
+class GpuError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 // Seconds of `runs` CPU renders with `threads` threads (0: all); `steps`, if given, receives
 // the renderer's SDF evaluation count (RenderStats::steps) of the last run.
-Timings time_cpu(const scene::Scene& s, const marcher::MarchParams& mp, int threads, int runs,
-                 std::int64_t* steps = nullptr);
+Timings time_cpu(const marcher::Program& prog, const marcher::MarchParams& mp, int threads,
+                 int runs, std::int64_t* steps = nullptr);
 
-// Milliseconds of the render kernel over `runs` renders after one untimed warm-up render (which
-// pays for module loading and clock ramp-up). Throws render::Unsupported on CUDA errors.
-Timings time_gpu(const scene::Scene& s, const marcher::MarchParams& mp, int block_x, int block_y,
-                 int runs);
+// Untimed renders of each GPU configuration before its timed ones: at least one, and as many
+// as fill this time, so module loading and the clock ramp-up stay out of the numbers.
+inline constexpr std::chrono::milliseconds kGpuWarmup{250};
+
+// Milliseconds of the render kernel over `runs` renders after the warm-up. Throws GpuError.
+Timings time_gpu(const marcher::Program& prog, const marcher::MarchParams& mp, int block_x,
+                 int block_y, int runs);
 
 } // namespace speedup

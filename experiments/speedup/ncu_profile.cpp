@@ -98,7 +98,7 @@ NcuMetrics parse_ncu_csv(const std::string& text) {
 }
 
 NcuMetrics profile_render(const std::string& ncu, const std::string& marchlab_binary,
-                          const std::vector<std::string>& render_args, int timeout_s) {
+                          const std::vector<std::string>& args, int timeout_s) {
     std::vector<std::string> argv = {ncu,
                                      "--csv",
                                      "--metrics",
@@ -109,7 +109,7 @@ NcuMetrics profile_render(const std::string& ncu, const std::string& marchlab_bi
                                      "1",
                                      marchlab_binary,
                                      "render"};
-    argv.insert(argv.end(), render_args.begin(), render_args.end());
+    argv.insert(argv.end(), args.begin(), args.end());
     const reference::ProgramResult r = reference::run_program(argv, timeout_s);
     if (r.timed_out) {
         NcuMetrics m;

@@ -1,6 +1,6 @@
 // Branch efficiency and occupancy of the render kernel from Nsight Compute (the paper's last two
-// columns), measured by running `ncu` on a `marchlab render --backend cuda` of one
-// configuration. The nvprof metrics the paper used map to:
+// columns), measured by running `ncu` on a GPU-only `marchlab speedup` of one configuration. The
+// nvprof metrics the paper used map to:
 //   branch efficiency      smsp__sass_average_branch_targets_threads_uniform.pct
 //   achieved occupancy     sm__warps_active.avg.pct_of_peak_sustained_active
 //   theoretical occupancy  sm__maximum_warps_per_active_cycle_pct
@@ -26,9 +26,9 @@ std::string ncu_metric_list();
 // "Metric Name" and "Metric Value" columns). Missing metrics leave ok false, naming them.
 NcuMetrics parse_ncu_csv(const std::string& text);
 
-// Profiles the first render_kernel launch of `marchlab_binary render_args...` with `ncu`, the
-// whole run limited to timeout_s.
+// Profiles the first render_kernel launch of `marchlab_binary args...` (a one-configuration
+// `marchlab speedup`, see speedup_command.cpp) with `ncu`, the whole run limited to timeout_s.
 NcuMetrics profile_render(const std::string& ncu, const std::string& marchlab_binary,
-                          const std::vector<std::string>& render_args, int timeout_s);
+                          const std::vector<std::string>& args, int timeout_s);
 
 } // namespace speedup

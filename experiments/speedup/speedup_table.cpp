@@ -25,6 +25,11 @@ double gflop(const Report& r, const SizeResult& s) {
     return double(s.work.evaluations()) * double(r.flops_per_evaluation) * 1e-9;
 }
 
+// A CPU median, or "" where the CPU was not timed (--cpu-runs 0).
+std::string seconds(const Timings& t, const char* format) {
+    return t.empty() ? std::string() : fmt(format, t.median());
+}
+
 // Every quantity of one table row; GPU fields empty for a CPU-only row.
 struct Cells {
     std::string block, gpu_med, gpu_min, gpu_max, vs_serial, vs_parallel, branch, achieved,
@@ -39,8 +44,8 @@ Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
     c.gpu_med = fmt("%.4f", ms), c.gpu_min = fmt("%.4f", g->kernel_ms.min());
     c.gpu_max = fmt("%.4f", g->kernel_ms.max());
     if (ms > 0.0) {
-        c.vs_serial = fmt("%.1f", s.serial_s.median() * 1e3 / ms);
-        c.vs_parallel = fmt("%.1f", s.parallel_s.median() * 1e3 / ms);
+        if (!s.serial_s.empty()) c.vs_serial = fmt("%.1f", s.serial_s.median() * 1e3 / ms);
+        if (!s.parallel_s.empty()) c.vs_parallel = fmt("%.1f", s.parallel_s.median() * 1e3 / ms);
         const double rate = gflop(r, s) / (ms * 1e-3);
         c.gflops = fmt("%.1f", rate);
         if (r.fp32_peak_gflops > 0.0) c.peak_pct = fmt("%.2f", 100.0 * rate / r.fp32_peak_gflops);
@@ -77,13 +82,12 @@ std::string to_csv(const Report& r) {
         auto row = [&](const GpuRow* g) {
             const Cells c = cells(r, s, g);
             o << s.size << "x" << s.size << "," << c.block << "," << r.spp << "," << c.gpu_med
-              << "," << c.gpu_min << "," << c.gpu_max << "," << fmt("%.4f", s.serial_s.median())
-              << "," << fmt("%.4f", s.parallel_s.median()) << "," << r.threads << "," << c.vs_serial
-              << "," << c.vs_parallel << "," << c.branch << "," << c.achieved << ","
-              << c.theoretical << "," << c.registers << "," << c.local_bytes << ","
-              << c.api_occupancy << "," << s.work.evaluations() << "," << fmt("%.3f", gflop(r, s))
-              << "," << c.gflops << "," << c.peak_pct << "," << csv_quote(g ? "" : r.gpu_missing)
-              << "\n";
+              << "," << c.gpu_min << "," << c.gpu_max << "," << seconds(s.serial_s, "%.4f") << ","
+              << seconds(s.parallel_s, "%.4f") << "," << r.threads << "," << c.vs_serial << ","
+              << c.vs_parallel << "," << c.branch << "," << c.achieved << "," << c.theoretical
+              << "," << c.registers << "," << c.local_bytes << "," << c.api_occupancy << ","
+              << s.work.evaluations() << "," << fmt("%.3f", gflop(r, s)) << "," << c.gflops << ","
+              << c.peak_pct << "," << csv_quote(g ? "" : r.gpu_missing) << "\n";
         };
         if (s.gpu.empty()) row(nullptr);
         for (const auto& g : s.gpu) row(&g);
@@ -112,8 +116,8 @@ std::string to_markdown(const Report& r) {
             o << "| " << s.size << "x" << s.size << " | " << dash(c.block) << " | " << r.spp
               << " | "
               << (g ? c.gpu_med + " [" + c.gpu_min + ", " + c.gpu_max + "]" : std::string("-"))
-              << " | " << fmt("%.3f", s.serial_s.median()) << " | "
-              << fmt("%.3f", s.parallel_s.median()) << " | " << dash(c.vs_serial) << " | "
+              << " | " << dash(seconds(s.serial_s, "%.3f")) << " | "
+              << dash(seconds(s.parallel_s, "%.3f")) << " | " << dash(c.vs_serial) << " | "
               << dash(c.vs_parallel) << " | " << dash(c.branch) << " | "
               << (c.achieved.empty() ? "-" : c.achieved + "/" + c.theoretical) << " | "
               << (c.registers.empty() ? "-" : c.registers + ", " + c.api_occupancy) << " | "

@@ -243,13 +243,27 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
     CHECK(md.find("commit:") != std::string::npos);
     CHECK(md.find("host:") != std::string::npos);
 
-    // The march options as typed, kept for the profiled `marchlab render`, which accepts them.
+    // The march options as typed, kept for the run ncu profiles: this command on one
+    // configuration, GPU only, as speedup_command.cpp's profile_args() builds it.
     CHECK(meta["parameters"]["march_options"] ==
           nlohmann::json::array({"--preset", "paper", "--omega", "1.2", "--no-bounds"}));
-    const auto render =
-        test::run_command(kBin + " render " + kScene + " --width 8 --height 8 --spp 1 -q -o " +
-                          dir.file("x.png") + " --preset paper --omega 1.2 --no-bounds");
-    CHECK(render.status == 0);
+    const std::string scratch = dir.file("profiled");
+    const auto profiled = test::run_command(
+        kBin + " speedup " + kScene +
+        " --sizes 16 --blocks 8x8 --spp 1 --runs 1 --cpu-runs 0 --no-ncu --no-plot -q --out " +
+        scratch + " --preset paper --omega 1.2 --no-bounds");
+    CAPTURE(profiled.output);
+    CHECK(profiled.status == 0);
+    CHECK_FALSE(std::filesystem::exists(scratch + "/speedup.png"));
+    const auto profiled_csv = lines(read(scratch + "/table.csv"));
+    REQUIRE(profiled_csv.size() == 2);
+    // No CPU timings: the serial and parallel columns (7th and 8th) are empty, not zero.
+    std::vector<std::string> cols;
+    std::stringstream row(profiled_csv[1]);
+    for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+    REQUIRE(cols.size() > 8);
+    CHECK(cols[6].empty());
+    CHECK(cols[7].empty());
 
     if (render::cuda_available()) {
         REQUIRE(csv.size() == 2);
