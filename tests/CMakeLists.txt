@@ -1,4 +1,26 @@
 # Catch2 (v2, Debian's) tests through CTest; files mirror the sources they test.
+
+# GPU against CPU images, and the render kernel's resources: each skips (exit 77) with the
+# reason where no GPU is usable, as in CI.
+if(MARCHLAB_HAVE_CUDA)
+  add_executable(cuda_gpu_agreement cuda/gpu_agreement_test.cpp)
+  target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher)
+  target_compile_definitions(cuda_gpu_agreement PRIVATE MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
+  set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
+  add_executable(cuda_kernel_resources cuda/kernel_resources_test.cpp)
+  target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher)
+  target_compile_definitions(cuda_kernel_resources PRIVATE
+                             MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
+  set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# The minimal build (CMakeLists.txt, for GPU machines) has those alone: they need no Catch2.
+if(MARCHLAB_MINIMAL)
+  return()
+endif()
+
 find_package(Catch2 REQUIRED)
 include(Catch)
 
@@ -39,7 +61,8 @@ marchlab_test(experiments_tests
   experiments/speedup_test.cpp
   experiments/regress_test.cpp
   experiments/hardening_test.cpp
-  experiments/convention_test.cpp)
+  experiments/convention_test.cpp
+  support/render_agreement_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
 marchlab_test(reference_tests
   reference/interval_test.cpp
@@ -54,22 +77,6 @@ marchlab_test(reference_tests
 # The scene fuzzer's bounded run (clang sanitizer build only).
 if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_subdirectory(fuzz)
-endif()
-
-# GPU against CPU images, and the render kernel's resources: each skips (exit 77) with the
-# reason where no GPU is usable, as in CI.
-if(MARCHLAB_HAVE_CUDA)
-  add_executable(cuda_gpu_agreement cuda/gpu_agreement_test.cpp)
-  target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher)
-  target_compile_definitions(cuda_gpu_agreement PRIVATE MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
-  set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
-  add_executable(cuda_kernel_resources cuda/kernel_resources_test.cpp)
-  target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher)
-  target_compile_definitions(cuda_kernel_resources PRIVATE
-                             MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
-  set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # Every scene against its golden image (results/golden/, made by marchlab regress --update).
