@@ -14,6 +14,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MARCHLAB_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(MARCHLAB_TESTS "Build the Catch2 test suite" ON)
 option(MARCHLAB_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The GPU half of the CUDA issue runs on lent machines that have nvcc and CMake but none of
+# marchlab's other Debian packages; experiments/gpu/run.sh builds this on them, with GLM, TBB,
+# CLI11 and nlohmann-json carried in (experiments/gpu/fetch_deps.sh).
+option(MARCHLAB_MINIMAL "Only the marcher, the CUDA backend, `marchlab speedup` and the GPU \
+tests: no OpenImageIO, Embree, Catch2 or Google Benchmark" OFF)
+if(MARCHLAB_MINIMAL)
+  set(MARCHLAB_BENCHMARKS OFF)
+endif()
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
                     $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
@@ -34,6 +42,7 @@ if(MARCHLAB_SANITIZE)
 endif()
 
 find_package(glm REQUIRED)
+if(NOT MARCHLAB_MINIMAL)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO config lists OpenCV's include directory, which exists only when
 # libopencv-dev happens to be installed; marchlab does not use OpenCV, so drop missing paths.
@@ -49,6 +58,7 @@ foreach(target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
     set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${kept}")
   endif()
 endforeach()
+endif()
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -1,13 +1,24 @@
 # Everything that runs the core: the image files, the marchlab CLI and its subcommands, and
 # the benchmarks. Each experiment writes into results/<name>/.
-add_library(marchlab_image STATIC image/aov_image.cpp)
-target_include_directories(marchlab_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_image PUBLIC OpenImageIO::OpenImageIO)
-
 add_library(marchlab_run_info STATIC common/run_info.cpp common/text_file.cpp ${MARCHLAB_BUILD_INFO})
 add_dependencies(marchlab_run_info marchlab_build_info_gen)
 target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_run_info PUBLIC marchlab_marcher nlohmann_json::nlohmann_json)
+
+add_subdirectory(speedup)
+
+# The minimal build's CLI (CMakeLists.txt): `marchlab speedup` alone.
+if(MARCHLAB_MINIMAL)
+  add_executable(marchlab cli/main.cpp cli/speedup_command.cpp cli/march_options.cpp)
+  target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}" MARCHLAB_MINIMAL=1)
+  target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_run_info CLI11::CLI11)
+  set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  return()
+endif()
+
+add_library(marchlab_image STATIC image/aov_image.cpp)
+target_include_directories(marchlab_image PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(marchlab_image PUBLIC OpenImageIO::OpenImageIO)
 
 add_library(marchlab_backends STATIC render/backend.cpp render/resources.cpp)
 target_include_directories(marchlab_backends PUBLIC ${PROJECT_SOURCE_DIR})
@@ -26,7 +37,6 @@ add_subdirectory(sdfcheck)
 add_library(marchlab_regress STATIC regress/golden.cpp)
 target_include_directories(marchlab_regress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_regress PUBLIC marchlab_image OpenImageIO::OpenImageIO)
-add_subdirectory(speedup)
 
 add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command.cpp cli/figures_command.cpp
   cli/sdfcheck_command.cpp
