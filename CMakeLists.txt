@@ -26,7 +26,14 @@ endif()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
                     $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
 # sqrt and friends need not set errno: lets the batched SDF loops vectorise; no value changes.
-add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+# No fused multiply-adds: g++ fuses a*b+c wherever its optimiser likes (C++ modes default to
+# -ffp-contract=fast) and nvcc elsewhere, which moves distances by an ulp and, through the
+# central-difference normals, colours by up to 5e-3 (measured: this build with and without
+# contraction). Unfused on both (cuda/CMakeLists.txt: --fmad=false), CPU and GPU do the same
+# IEEE operations in the same order; the CPU's speed is unchanged within noise.
+set(MARCHLAB_FP_FLAGS -fno-math-errno -ffp-contract=off)
+add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:${MARCHLAB_FP_FLAGS}>")
+string(JOIN " " MARCHLAB_FP_FLAGS_TEXT ${MARCHLAB_FP_FLAGS}) # for the build provenance
 if(MARCHLAB_NATIVE)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
@@ -86,7 +93,7 @@ set(MARCHLAB_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 add_custom_target(marchlab_build_info_gen
   COMMAND ${CMAKE_COMMAND} -DOUT=${MARCHLAB_BUILD_INFO} -DSRC=${CMAKE_SOURCE_DIR}
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}"
+          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${MARCHLAB_FP_FLAGS_TEXT}"
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DNATIVE=${MARCHLAB_NATIVE}
           -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
   BYPRODUCTS ${MARCHLAB_BUILD_INFO}
