@@ -36,7 +36,10 @@ function(marchlab_test name)
     MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MARCHLAB_BINARY="$<TARGET_FILE:marchlab>")
   add_dependencies(${name} marchlab)
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # A case whose external renderer is missing says so (tests/support/external_program.h) and
+  # is reported skipped, not passed.
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES
+                       SKIP_REGULAR_EXPRESSION "is not installed \\(apt-get install")
 endfunction()
 
 marchlab_test(marcher_tests

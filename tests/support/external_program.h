@@ -1,6 +1,7 @@
 // Helpers for tests of the external renderers (POV-Ray, Blender): whether the real program is
-// installed (a test that needs it passes with a warning where it is not), stand-in programs
-// that fail or hang in chosen ways, and a PATH without the real one.
+// installed (where it is not, a test that needs it warns, and CTest reports it skipped through
+// SKIP_REGULAR_EXPRESSION in tests/CMakeLists.txt), stand-in programs that fail or hang in
+// chosen ways, and a PATH without the real one.
 #pragma once
 
 #include "reference/common/run_program.h"
@@ -14,7 +15,8 @@
 
 namespace test {
 
-// Whether `program` is on PATH; warns once per calling test when it is not.
+// Whether `program` is on PATH; warns once per calling test when it is not (the warning's
+// words are what CTest matches to report the test skipped).
 inline bool have_program(const std::string& program) {
     if (!reference::find_program(program).empty()) return true;
     WARN(program << " is not installed (apt-get install " << program << "): its checks not run");
