@@ -8,8 +8,10 @@
 // differ from glibc's in the last bits. Distances then differ by an ulp or so; normals (central
 // differences over 2h = 2e-4) and the specular term magnify that, hence 1e-3 per colour channel
 // and 1e-5 of the depth. (Measured on the CPU: toggling FMA contraction alone moved interior
-// colours by up to 4.9e-3 on clouds.json and depths by up to 5.6e-6 of the depth.) A sample ray that grazes a silhouette may hit on one renderer and miss (or hit
-// another surface) on the other: a whole-sample jump in colour. So pixels on an edge of either
+// colours by up to 4.9e-3 on clouds.json and depths by up to 5.6e-6 of the depth.)
+//
+// A sample ray that grazes a silhouette may hit on one renderer and miss (or hit another
+// surface) on the other: a whole-sample jump in colour. So pixels on an edge of either
 // renderer's id map (a surface boundary, or hit against miss) may exceed the tolerances, up to
 // 0.1 % of the image; every other pixel must meet them.
 #pragma once
