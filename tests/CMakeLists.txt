@@ -52,7 +52,8 @@ marchlab_test(marcher_tests
   marcher/render_cpu_test.cpp
   marcher/noise_test.cpp
   marcher/sdf_procedural_test.cpp
-  marcher/cloud_test.cpp)
+  marcher/cloud_test.cpp
+  marcher/bounds_test.cpp)
 marchlab_test(scenes_tests
   scenes/loader_test.cpp
   scenes/bad_scenes_test.cpp)
@@ -60,6 +61,7 @@ marchlab_test(experiments_tests
   experiments/aov_image_test.cpp
   experiments/compare_test.cpp
   experiments/render_command_test.cpp
+  experiments/validate_command_test.cpp
   experiments/sdfcheck_test.cpp
   experiments/speedup_test.cpp
   experiments/regress_test.cpp

@@ -5,6 +5,9 @@
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -66,20 +69,48 @@ TEST_CASE("PNG holds the colour quantised to 8 bits", "[image]") {
 }
 
 TEST_CASE("writes are atomic: no temporary files remain, failures keep the old file", "[image]") {
+    // Atomic means written beside the target and renamed over it (aov_image.h): a successful
+    // overwrite leaves a new inode at the path (a writer that truncated and rewrote the old
+    // file in place would keep its inode), and a refused write leaves the old file's inode and
+    // bytes as they were.
     test::TempDir dir;
     const std::string path = dir.file("keep.exr");
     {
         std::ofstream old(path);
         old << "previous contents";
     }
+    const auto inode = [&] {
+        struct stat st {};
+        REQUIRE(::stat(path.c_str(), &st) == 0);
+        return st.st_ino;
+    };
+    const auto bytes = [&] {
+        std::ifstream in(path, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    // The old file stays open, so its inode cannot be freed and reused by the new one.
+    std::ifstream held(path, std::ios::binary);
+    const auto first = inode();
+
     // An EXR without AOVs is refused before anything is written.
     const image::AovImage colour_only(4, 4, false);
     CHECK_THROWS_AS(image::write_image(colour_only, path), image::ImageError);
-    std::ifstream again(path);
-    std::string contents((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
-    CHECK(contents == "previous contents");
+    CHECK(bytes() == "previous contents");
+    CHECK(inode() == first);
 
     image::write_image(gradient(4, 4), path);
+    const auto second = inode();
+    CHECK(second != first); // renamed into place
+    CHECK(image::read_image(path).rgb == gradient(4, 4).rgb);
+    const std::string written = bytes();
+
+    // A NaN is refused (write_image checks every value): the file written above stays.
+    image::AovImage bad = gradient(4, 4);
+    bad.z[5] = std::nanf("");
+    CHECK_THROWS_AS(image::write_image(bad, path), image::ImageError);
+    CHECK(inode() == second);
+    CHECK(bytes() == written);
+
     int files = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
         ++files;

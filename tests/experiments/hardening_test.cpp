@@ -5,6 +5,7 @@
 #include "experiments/render/backend.h"
 #include "experiments/render/resources.h"
 #include "scenes/loader.h"
+#include "tests/support/external_program.h"
 #include "tests/support/run_command.h"
 #include "tests/support/scene_text.h"
 #include "tests/support/temp_dir.h"
@@ -118,19 +119,36 @@ TEST_CASE("a NaN never reaches an output file", "[limits]") {
 }
 
 TEST_CASE("an unwritable output path fails before rendering", "[faults][cli]") {
+    // The render is made observable: the POV-Ray backend runs `povray` from PATH, and the one
+    // found first is a stand-in that leaves a marker file. A command refused for its output
+    // path must exit with one error and leave no marker: the renderer was never started.
     test::TempDir tmp;
+    const std::string marker = tmp.file("povray-ran");
+    const std::filesystem::path bin = tmp.path() / "bin";
+    std::filesystem::create_directory(bin);
+    test::fake_program(bin, "povray", "touch '" + marker + "'\nexit 1");
+    const auto render_to = [&](const std::string& out) {
+        return test::run_command("PATH=" + bin.string() + ":$PATH " + marchlab() +
+                                 " render scenes/spheres.json --width 16 --height 16 --backend "
+                                 "povray --tool-timeout 10 -o " +
+                                 out);
+    };
     std::ofstream(tmp.file("plain-file")) << "x";
     for (const std::string& out : {tmp.file("no/such/dir/x.png"), tmp.file("plain-file/x.png"),
                                    tmp.path().string() + "/", tmp.file("x.tiff")}) {
-        // a 4096^2, 64 spp render would take minutes: failing fast shows it never started
-        const auto r = test::run_command("timeout 20 " + marchlab() +
-                                         " render scenes/mandelbulb.json --width 4096 --height "
-                                         "4096 --spp 64 -o " +
-                                         out);
+        const auto r = render_to(out);
         CAPTURE(out, r.output);
         CHECK(r.status == 1);
         CHECK(r.output.find("marchlab: error: ") == 0);
+        CHECK_FALSE(std::filesystem::exists(marker));
     }
+    // The control: with a writable path the same command does start the stand-in (which then
+    // fails, so nothing is written).
+    const auto r = render_to(tmp.file("ok.png"));
+    CAPTURE(r.output);
+    CHECK(std::filesystem::exists(marker));
+    CHECK(r.status == 1);
+    CHECK_FALSE(std::filesystem::exists(tmp.file("ok.png")));
 }
 
 TEST_CASE("SIGINT or SIGTERM mid-render leaves the previous file untouched", "[faults][cli]") {

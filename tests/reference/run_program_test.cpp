@@ -7,7 +7,9 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
+#include <thread>
 
 using reference::find_program;
 using reference::last_line;
@@ -36,12 +38,24 @@ TEST_CASE("run_program runs in the given working directory", "[run_program]") {
 }
 
 TEST_CASE("run_program stops a program at the time limit", "[run_program]") {
-    const auto start = std::chrono::steady_clock::now();
-    const auto r = run_program({"sleep", "30"}, 1);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // The child would leave a marker 3 s after it starts; the limit is 1 s. Whatever the
+    // machine's load, a child that was stopped never writes it: wait until well after the
+    // moment it would have (run_program's return plus 3.5 s, which is past its start plus 3 s)
+    // and require that it is still absent.
+    test::TempDir dir;
+    const std::string marker = dir.file("still-running");
+    const auto r = run_program({"sh", "-c", "sleep 3; touch \"$1\"", "sh", marker}, 1);
+    CAPTURE(r.status, r.output);
     CHECK(r.timed_out);
-    CHECK(s < 10.0);
+    CHECK(r.status != 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+    CHECK_FALSE(std::filesystem::exists(marker));
+
+    // The control: with room to finish, the same child does leave the marker.
+    const auto done = run_program({"sh", "-c", "sleep 3; touch \"$1\"", "sh", marker}, 30);
+    CHECK_FALSE(done.timed_out);
+    CHECK(done.status == 0);
+    CHECK(std::filesystem::exists(marker));
 }
 
 TEST_CASE("find_program looks names up on PATH and checks paths", "[run_program]") {

@@ -503,3 +503,276 @@ TEST_CASE("loader: every bad scene is refused with its expected message", "[scen
         CHECK(message.find('\n') == std::string::npos);
     }
 }
+
+namespace {
+
+// Every cloud material with every field set (no value equal to its default), the three
+// procedural surfaces with every field, and the top-level noise seed.
+const char* const kProceduralScene = R"json({
+  "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },
+  "image": { "width": 8, "height": 8 },
+  "noise": { "seed": 123456789 },
+  "materials": {
+    "p2": { "type": "perlin_cloud_2d", "color": [0.9, 0.8, 0.7], "scale": 2.5, "octaves": 7 },
+    "p3": { "type": "perlin_cloud_3d", "color": 0.6, "scale": 1.25, "octaves": 3,
+            "depth": 0.75, "steps": 40, "cutoff": 0.2 },
+    "g2": { "type": "gardner_cloud_2d", "color": [0.1, 0.2, 0.3], "scale": 3.5, "terms": 5,
+            "fx": 1.5, "fy": 2.25, "c": 0.8, "t0": 0.3 },
+    "g3": { "type": "gardner_cloud_3d", "color": [1, 0.5, 0.25], "scale": 0.5, "terms": 7,
+            "fx": 0.75, "fy": 3, "c": 1.75, "t0": 0, "depth": 1.5, "steps": 100, "cutoff": 0.6 }
+  },
+  "surfaces": [
+    { "type": "perturbed_sphere", "radius": 0.8, "amplitude": -0.05, "frequency": 12,
+      "phase": 0.3, "material": "p2" },
+    { "type": "perlin_sphere", "radius": 1.1, "amplitude": 0.07, "frequency": 6, "octaves": 5,
+      "material": "p3", "transform": { "translate": [0, 0, -3] } },
+    { "type": "mandelbulb", "power": 6, "iterations": 20, "bailout": 3.5, "material": "g2",
+      "transform": { "scale": 0.5 } },
+    { "type": "perturbed_sphere", "radius": 0.4, "material": "g3" },
+    { "type": "perlin_sphere", "radius": 0.3, "material": "g3" },
+    { "type": "mandelbulb", "material": "g3" }
+  ]
+})json";
+
+const scene::Material& material_named(const scene::Scene& s, const std::string& name) {
+    const int i = material_index(s, name);
+    REQUIRE(i >= 0);
+    return s.materials[i];
+}
+
+} // namespace
+
+TEST_CASE("loader: cloud materials, every field", "[scenes][loader]") {
+    const scene::Scene s = scene::parse_scene(kProceduralScene, "procedural.json");
+    REQUIRE(s.materials.size() == 4);
+
+    const auto* p2 = std::get_if<scene::PerlinCloud>(&material_named(s, "p2").model);
+    REQUIRE(p2);
+    CHECK(p2->color == glm::vec3(0.9f, 0.8f, 0.7f));
+    CHECK(p2->scale == 2.5f);
+    CHECK(p2->octaves == 7);
+    CHECK_FALSE(p2->march.marched); // "_2d": surface-mapped
+
+    const auto* p3 = std::get_if<scene::PerlinCloud>(&material_named(s, "p3").model);
+    REQUIRE(p3);
+    CHECK(p3->color == glm::vec3(0.6f)); // one number is grey
+    CHECK(p3->scale == 1.25f);
+    CHECK(p3->octaves == 3);
+    CHECK(p3->march.marched); // "_3d": depth-marched
+    CHECK(p3->march.depth == 0.75f);
+    CHECK(p3->march.steps == 40);
+    CHECK(p3->march.cutoff == 0.2f);
+
+    const auto* g2 = std::get_if<scene::GardnerCloud>(&material_named(s, "g2").model);
+    REQUIRE(g2);
+    CHECK(g2->color == glm::vec3(0.1f, 0.2f, 0.3f));
+    CHECK(g2->scale == 3.5f);
+    CHECK(g2->terms == 5);
+    CHECK(g2->fx == 1.5f);
+    CHECK(g2->fy == 2.25f);
+    CHECK(g2->c == 0.8f);
+    CHECK(g2->t0 == 0.3f);
+    CHECK_FALSE(g2->march.marched);
+
+    const auto* g3 = std::get_if<scene::GardnerCloud>(&material_named(s, "g3").model);
+    REQUIRE(g3);
+    CHECK(g3->color == glm::vec3(1.0f, 0.5f, 0.25f));
+    CHECK(g3->scale == 0.5f);
+    CHECK(g3->terms == 7);
+    CHECK(g3->fx == 0.75f);
+    CHECK(g3->fy == 3.0f);
+    CHECK(g3->c == 1.75f);
+    CHECK(g3->t0 == 0.0f); // t0 >= 0: zero is allowed
+    CHECK(g3->march.marched);
+    CHECK(g3->march.depth == 1.5f);
+    CHECK(g3->march.steps == 100);
+    CHECK(g3->march.cutoff == 0.6f);
+}
+
+TEST_CASE("loader: cloud materials' defaults are those of scenes/README.md", "[scenes][loader]") {
+    // README, "Clouds": color 1, scale 4, octaves 4, terms 6, fx = fy = 1, c 1, t0 0.5,
+    // depth 0.5, steps 16, cutoff 0.35.
+    const scene::Scene s = scene::parse_scene(R"json({
+  "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },
+  "image": { "width": 8, "height": 8 },
+  "materials": { "p2": { "type": "perlin_cloud_2d" }, "p3": { "type": "perlin_cloud_3d" },
+                 "g2": { "type": "gardner_cloud_2d" }, "g3": { "type": "gardner_cloud_3d" } },
+  "surfaces": []
+})json",
+                                              "defaults.json");
+    CHECK(s.noise_seed == 0u); // README, "Top level": noise defaults to {"seed": 0}
+    for (const char* name : {"p2", "p3"}) {
+        CAPTURE(name);
+        const auto* p = std::get_if<scene::PerlinCloud>(&material_named(s, name).model);
+        REQUIRE(p);
+        CHECK(p->color == glm::vec3(1.0f));
+        CHECK(p->scale == 4.0f);
+        CHECK(p->octaves == 4);
+        CHECK(p->march.marched == (std::string(name) == "p3"));
+        CHECK(p->march.depth == 0.5f);
+        CHECK(p->march.steps == 16);
+        CHECK(p->march.cutoff == 0.35f);
+    }
+    for (const char* name : {"g2", "g3"}) {
+        CAPTURE(name);
+        const auto* g = std::get_if<scene::GardnerCloud>(&material_named(s, name).model);
+        REQUIRE(g);
+        CHECK(g->color == glm::vec3(1.0f));
+        CHECK(g->scale == 4.0f);
+        CHECK(g->terms == 6);
+        CHECK(g->fx == 1.0f);
+        CHECK(g->fy == 1.0f);
+        CHECK(g->c == 1.0f);
+        CHECK(g->t0 == 0.5f);
+        CHECK(g->march.marched == (std::string(name) == "g3"));
+        CHECK(g->march.depth == 0.5f);
+        CHECK(g->march.steps == 16);
+        CHECK(g->march.cutoff == 0.35f);
+    }
+}
+
+TEST_CASE("loader: procedural surfaces and the noise seed", "[scenes][loader]") {
+    const scene::Scene s = scene::parse_scene(kProceduralScene, "procedural.json");
+    CHECK(s.noise_seed == 123456789u);
+    REQUIRE(s.surfaces.size() == 6);
+    {
+        const scene::Node& n = s.surfaces[0];
+        const auto* p = std::get_if<scene::PerturbedSphere>(&n.shape);
+        REQUIRE(p);
+        CHECK(p->radius == 0.8f);
+        CHECK(p->amplitude == -0.05f); // any sign
+        CHECK(p->frequency == 12.0f);
+        CHECK(p->phase == 0.3f);
+        CHECK(n.material == material_index(s, "p2"));
+        CHECK(scene::shape_type_name(n.shape) == "perturbed_sphere");
+    }
+    {
+        const scene::Node& n = s.surfaces[1];
+        const auto* p = std::get_if<scene::PerlinSphere>(&n.shape);
+        REQUIRE(p);
+        CHECK(p->radius == 1.1f);
+        CHECK(p->amplitude == 0.07f);
+        CHECK(p->frequency == 6.0f);
+        CHECK(p->octaves == 5);
+        CHECK(n.material == material_index(s, "p3"));
+        CHECK(n.transform.translate == glm::vec3(0, 0, -3));
+        CHECK(scene::shape_type_name(n.shape) == "perlin_sphere");
+    }
+    {
+        const scene::Node& n = s.surfaces[2];
+        const auto* m = std::get_if<scene::Mandelbulb>(&n.shape);
+        REQUIRE(m);
+        CHECK(m->power == 6.0f);
+        CHECK(m->iterations == 20);
+        CHECK(m->bailout == 3.5f);
+        CHECK(n.material == material_index(s, "g2"));
+        CHECK(n.transform.scale == 0.5f);
+        CHECK(scene::shape_type_name(n.shape) == "mandelbulb");
+    }
+    // The optional fields' defaults (scenes/README.md, "Procedural surfaces").
+    {
+        const auto* p = std::get_if<scene::PerturbedSphere>(&s.surfaces[3].shape);
+        REQUIRE(p);
+        CHECK(p->radius == 0.4f);
+        CHECK(p->amplitude == 0.1f);
+        CHECK(p->frequency == 1.0f);
+        CHECK(p->phase == 0.0f);
+    }
+    {
+        const auto* p = std::get_if<scene::PerlinSphere>(&s.surfaces[4].shape);
+        REQUIRE(p);
+        CHECK(p->radius == 0.3f);
+        CHECK(p->amplitude == 0.1f);
+        CHECK(p->frequency == 4.0f);
+        CHECK(p->octaves == 1);
+    }
+    {
+        const auto* m = std::get_if<scene::Mandelbulb>(&s.surfaces[5].shape);
+        REQUIRE(m);
+        CHECK(m->power == 8.0f);
+        CHECK(m->iterations == 10);
+        CHECK(m->bailout == 2.0f);
+    }
+    for (const auto& n : s.surfaces) check_materials(s, n, false);
+}
+
+TEST_CASE("loader: the range limits of clouds and procedural surfaces are inclusive",
+          "[scenes][loader]") {
+    // The ends of each range in scenes/README.md load; one step beyond each is refused (the
+    // bad_scenes corpus has a file per limit; here the accepted side).
+    const auto material = [](const std::string& fields) {
+        return R"json({
+  "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },
+  "image": { "width": 8, "height": 8 },
+  "materials": { "c": { )json" +
+               fields + R"json( } },
+  "surfaces": [ { "type": "sphere", "radius": 1, "material": "c" } ]
+})json";
+    };
+    const auto cloud = [&](const std::string& fields) {
+        return scene::parse_scene(material(fields), "limits.json").materials.at(0).model;
+    };
+    for (int octaves : {1, 12}) {
+        CAPTURE(octaves);
+        const auto m = cloud(R"("type": "perlin_cloud_2d", "octaves": )" + std::to_string(octaves));
+        CHECK(std::get<scene::PerlinCloud>(m).octaves == octaves);
+    }
+    for (int terms : {4, 7}) {
+        CAPTURE(terms);
+        const auto m = cloud(R"("type": "gardner_cloud_2d", "terms": )" + std::to_string(terms));
+        CHECK(std::get<scene::GardnerCloud>(m).terms == terms);
+    }
+    for (int steps : {1, 4096}) {
+        CAPTURE(steps);
+        const auto m = cloud(R"("type": "perlin_cloud_3d", "steps": )" + std::to_string(steps));
+        CHECK(std::get<scene::PerlinCloud>(m).march.steps == steps);
+    }
+    for (const char* cutoff : {"0", "1"}) {
+        CAPTURE(cutoff);
+        const auto m = cloud(std::string(R"("type": "gardner_cloud_3d", "cutoff": )") + cutoff);
+        CHECK(std::get<scene::GardnerCloud>(m).march.cutoff == std::stof(cutoff));
+    }
+
+    const auto surface = [](const std::string& node) {
+        return scene::parse_scene(with_surfaces(node), "limits.json").surfaces.at(0).shape;
+    };
+    for (int octaves : {1, 12}) {
+        CAPTURE(octaves);
+        const auto sh = surface(R"({"type": "perlin_sphere", "radius": 1, "material": "m", )"
+                                R"("octaves": )" +
+                                std::to_string(octaves) + "}");
+        CHECK(std::get<scene::PerlinSphere>(sh).octaves == octaves);
+    }
+    for (int power : {2, 16}) {
+        CAPTURE(power);
+        const auto sh = surface(R"({"type": "mandelbulb", "material": "m", "power": )" +
+                                std::to_string(power) + "}");
+        CHECK(std::get<scene::Mandelbulb>(sh).power == float(power));
+    }
+    for (int iterations : {1, 64}) {
+        CAPTURE(iterations);
+        const auto sh = surface(R"({"type": "mandelbulb", "material": "m", "iterations": )" +
+                                std::to_string(iterations) + "}");
+        CHECK(std::get<scene::Mandelbulb>(sh).iterations == iterations);
+    }
+    {
+        const auto sh = surface(R"({"type": "mandelbulb", "material": "m", "bailout": 1.5})");
+        CHECK(std::get<scene::Mandelbulb>(sh).bailout == 1.5f);
+    }
+    {
+        const scene::Scene s = scene::parse_scene(R"json({
+  "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },
+  "image": { "width": 8, "height": 8 }, "noise": { "seed": 4294967295 },
+  "materials": {}, "surfaces": [] })json",
+                                                  "limits.json");
+        CHECK(s.noise_seed == 4294967295u);
+    }
+    {
+        const scene::Scene s = scene::parse_scene(R"json({
+  "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },
+  "image": { "width": 8, "height": 8 }, "noise": {},
+  "materials": {}, "surfaces": [] })json",
+                                                  "limits.json");
+        CHECK(s.noise_seed == 0u); // an empty noise object keeps the default
+    }
+}
