@@ -274,7 +274,8 @@ CloudMarch read_cloud_march(ObjectReader& r, bool marched) {
     m.steps = r.integer("steps", 1, 4096, m.steps);
     m.cutoff = r.number("cutoff", Sign::NonNegative, m.cutoff);
     if (m.cutoff > 1.0f)
-        r.ctx().fail(r.at("cutoff"), "expected a number from 0 to 1 (a texture value)");
+        r.ctx().fail(r.at("cutoff"), "expected a number from 0 to 1 (a texture value), got " +
+                                         show(*r.find("cutoff")));
     return m;
 }
 
@@ -453,7 +454,8 @@ private:
             m.iterations = r.integer("iterations", 1, 64, m.iterations);
             m.bailout = r.number("bailout", Sign::Positive, m.bailout);
             if (m.bailout < 1.5f)
-                ctx_.fail(r.at("bailout"), "expected a bailout radius of at least 1.5");
+                ctx_.fail(r.at("bailout"), "expected a bailout radius of at least 1.5, got " +
+                                               show(*r.find("bailout")));
             return m;
         }
         static const std::map<std::string, std::pair<CsgOp, bool>> csg_ops = {

@@ -146,7 +146,11 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
                     std::printf(", %.2f%% within the tessellation bound", *c.within_bound_percent);
                 std::printf(": %s\n", p.failures.empty() ? "pass" : "FAIL");
             }
-        if (r.failed()) failed.push_back(r.name);
+        // "spheres (marcher / embree: p99 |dZ| ... > ...)": the error line names what failed.
+        for (const auto& p : r.pairs)
+            if (!p.failures.empty())
+                failed.push_back(r.name + " (" + p.a + " / " + p.b + ": " +
+                                 text_file::join(p.failures, "; ") + ")");
         run.scenes.push_back(std::move(r));
     }
     validate::write_report(run, a.out);

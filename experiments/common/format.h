@@ -14,10 +14,11 @@ inline std::string fmt(const char* format, double v) {
     return buf;
 }
 
-// The items separated by ", " ("a, b, c"), for messages that list what failed.
-inline std::string join(const std::vector<std::string>& items) {
+// The items separated by ", " ("a, b, c") or another separator, for messages that list what
+// failed.
+inline std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
     std::string list;
-    for (const auto& i : items) list += (list.empty() ? "" : ", ") + i;
+    for (const auto& i : items) list += (list.empty() ? "" : sep) + i;
     return list;
 }
 

@@ -44,8 +44,11 @@ TEST_CASE("validate exits nonzero when a threshold fails, and names it", "[cli][
     CAPTURE(r.output);
     CHECK(r.status != 0);
     CHECK(r.status != -1); // it exited, and was not killed
-    CHECK_THAT(r.output, Contains("marchlab: error: validation failed for spheres (details in " +
-                                  out + "/summary.md)"));
+    // The error line itself names the pair and the threshold that failed.
+    CHECK_THAT(r.output,
+               Contains("marchlab: error: validation failed for spheres (marcher / embree: p99 "
+                        "|dZ|/extent ") &&
+                   Contains(" > 1e-12) (details in " + out + "/summary.md)"));
     CHECK_THAT(r.output, Contains("marcher / embree") && Contains(": FAIL"));
 
     // The report says which threshold failed and by how much; only that one (no other was set).
