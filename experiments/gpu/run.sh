@@ -3,8 +3,8 @@
 #   1. nvidia-smi (which GPU and driver)                      -> OUTDIR/nvidia-smi.txt
 #   2. the minimal build (MARCHLAB_MINIMAL: marcher, CUDA backend, `marchlab speedup`, GPU
 #      tests) into build-gpu/, with .gpu-deps/ if present    -> OUTDIR/build.log
-#   3. the CTest tests cuda_gpu_agrees_with_cpu, which must PASS (a skip is a failure here),
-#      and cuda_kernel_resources (registers, occupancy, refused blocks) -> OUTDIR/test.log
+#   3. the CTest tests cuda_gpu_agrees_with_cpu (a skip, no usable GPU, stops the script) and
+#      cuda_kernel_resources (registers, occupancy, refused blocks) -> OUTDIR/test.log
 #   4. marchlab speedup (the paper's Table 1, ncu metrics where ncu is installed)
 #                                                             -> OUTDIR/speedup/, speedup.log
 # Every step runs under `timeout`, sized so that the whole script ends within 8 minutes on one
@@ -76,8 +76,9 @@ grep -q '^CMAKE_CUDA_COMPILER:.*nvcc' "$build/CMakeCache.txt" ||
     fail "$build was configured without nvcc: no CUDA backend (see $out/build.log)"
 
 # 3. GPU and CPU images agree, and the kernel's resources are as the runtime says. ctest counts
-# a skip (exit 77: no usable GPU) as success, so the result line itself must say Passed. Only
-# the agreement gates the table; a resources failure is reported and the run goes on.
+# a skip (exit 77: no usable GPU) as success, so the result line itself must say Passed. A skip
+# stops here; a disagreement fails the script after the table; a resources failure is only
+# reported.
 t=$(allow 60)
 log "testing cuda_gpu_agrees_with_cpu and cuda_kernel_resources (limit ${t}s)"
 timeout "$t" ctest --test-dir "$build" -R '^cuda_(gpu_agrees_with_cpu|kernel_resources)$' \
