@@ -113,6 +113,15 @@ add_test(NAME validate_four_renderers
                  --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The minimal build that experiments/gpu/run.sh makes on GPU machines still builds and runs
+# (not in the sanitizer build: it is a build check, not a check of code).
+if(NOT MARCHLAB_SANITIZE)
+  add_test(NAME minimal_build_runs_speedup
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/minimal)
+  set_tests_properties(minimal_build_runs_speedup PROPERTIES TIMEOUT 600)
+endif()
+
 # Style: every C++ source is clang-formatted (.clang-format at the top).
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

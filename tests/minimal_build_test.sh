@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The minimal build (MARCHLAB_MINIMAL, what experiments/gpu/run.sh builds on GPU machines that
+# have none of marchlab's other packages) still configures, builds and writes a speedup table.
+# Without it being checked here, a dependency added to the speedup path would first show on
+# the one scarce GPU run. CUDA is left out (the full build compiles it); this checks the
+# minimal target graph and that `marchlab speedup` runs from it.
+#
+# Usage: tests/minimal_build_test.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1 build=$2
+rm -rf "$build"
+cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMARCHLAB_MINIMAL=ON \
+    -DMARCHLAB_CUDA=OFF -DMARCHLAB_NATIVE=OFF >"$build.log" 2>&1 ||
+    { cat "$build.log"; exit 1; }
+cmake --build "$build" --target marchlab >>"$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+# Only speedup is there: the other subcommands are not built.
+"$build/marchlab" --help | grep -q '^  speedup ' || { echo "no speedup subcommand"; exit 1; }
+if "$build/marchlab" render "$src/scenes/spheres.json" -o "$build/x.png" >/dev/null 2>&1; then
+    echo "the minimal build has a render subcommand"
+    exit 1
+fi
+cd "$src"
+"$build/marchlab" speedup scenes/spheres.json --sizes 16 --blocks 8x8 --spp 1 --cpu-runs 1 \
+    --no-plot -q --out "$build/speedup"
+for f in table.md table.csv meta.json; do
+    [[ -s "$build/speedup/$f" ]] || { echo "speedup wrote no $f"; exit 1; }
+done
+grep -q '^| 16x16 | - | 1 |' "$build/speedup/table.md" || { cat "$build/speedup/table.md"; exit 1; }
+echo "minimal build: configured, built and wrote a speedup table"
