@@ -1,13 +1,12 @@
 #include "experiments/render/backend.h"
 
+#include "cuda/render_cuda.h"
 #include "experiments/render/resources.h"
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "reference/blender/render_blender.h"
 #include "reference/embree/render_embree.h"
 #include "reference/povray/render_povray.h"
-
-#include "cuda/render_cuda.h"
 
 namespace render {
 

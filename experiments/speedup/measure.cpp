@@ -1,8 +1,7 @@
 #include "experiments/speedup/measure.h"
 
-#include "marcher/render_cpu.h"
-
 #include "cuda/render_cuda.h"
+#include "marcher/render_cpu.h"
 
 #include <vector>
 
