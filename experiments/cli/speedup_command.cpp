@@ -278,7 +278,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
                             size, size, a.blocks[i].c_str(), row.kernel_ms.median(),
                             row.kernel_ms.min(), row.kernel_ms.max(),
                             row.occupancy ? row.occupancy->registers : 0,
-                            row.occupancy ? row.occupancy->theoretical_pct : 0.0,
+                            row.occupancy ? row.occupancy->theoretical_occupancy_pct : 0.0,
                             row.ncu && row.ncu->ok ? ", ncu ok" : "");
             res.gpu.push_back(row);
         }

@@ -4,28 +4,22 @@
 // false and `description` says why (the probe's line).
 #pragma once
 
+#include "cuda/render_cuda.h" // the types only: it compiles without nvcc
+
 #include <optional>
-#include <string>
 
 namespace speedup {
 
-struct GpuDevice {
-    bool available = false;
-    std::string description;
-    int sm_count = 0, clock_khz = 0, cc_major = 0, cc_minor = 0;
-};
+using GpuDevice = cuda_backend::Device;
+using KernelOccupancy = cuda_backend::KernelResources;
 
+// cuda_backend::probe(), or why there is none in a build without CUDA.
 GpuDevice probe_gpu();
 
 // The render kernel's registers and local memory, and the theoretical occupancy of one block
 // shape from the CUDA occupancy API (cuda_backend::kernel_resources). Absent without a usable
-// GPU; `why` (if given) then says why.
-struct KernelOccupancy {
-    int registers = 0, local_bytes = 0, max_block_threads = 0, blocks_per_sm = 0;
-    double theoretical_pct = 0.0;
-};
-std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y,
-                                                std::string* why = nullptr);
+// GPU.
+std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y);
 
 // FP32 lanes per SM by compute capability (CUDA Programming Guide, arithmetic instruction
 // throughput): 64 on sm_60, sm_70/72/75 and sm_80 (A100), 128 on sm_61/62 and on sm_86 and

@@ -58,7 +58,7 @@ Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
     if (g->occupancy) {
         c.registers = std::to_string(g->occupancy->registers);
         c.local_bytes = std::to_string(g->occupancy->local_bytes);
-        c.api_occupancy = fmt("%.2f", g->occupancy->theoretical_pct);
+        c.api_occupancy = fmt("%.2f", g->occupancy->theoretical_occupancy_pct);
     }
     return c;
 }
@@ -167,11 +167,12 @@ nlohmann::json to_json(const Report& r) {
                                           g.ncu->theoretical_occupancy}}
                         : nlohmann::json{{"error", g.ncu->error}};
             if (g.occupancy)
-                j["kernel"] = {{"registers_per_thread", g.occupancy->registers},
-                               {"local_bytes_per_thread", g.occupancy->local_bytes},
-                               {"max_block_threads", g.occupancy->max_block_threads},
-                               {"blocks_per_sm", g.occupancy->blocks_per_sm},
-                               {"theoretical_occupancy_pct", g.occupancy->theoretical_pct}};
+                j["kernel"] = {
+                    {"registers_per_thread", g.occupancy->registers},
+                    {"local_bytes_per_thread", g.occupancy->local_bytes},
+                    {"max_block_threads", g.occupancy->max_block_threads},
+                    {"blocks_per_sm", g.occupancy->blocks_per_sm},
+                    {"theoretical_occupancy_pct", g.occupancy->theoretical_occupancy_pct}};
             gpu.push_back(j);
         }
         sizes.push_back({{"size", s.size},
