@@ -1,4 +1,9 @@
-cmake_minimum_required(VERSION 3.25)
+# 3.22...3.25, not 3.25: CMake 3.25's FindCUDAToolkit marks the nvToolsExt target deprecated
+# only for projects whose minimum is 3.25 or later, and CUDA 13 has no nvToolsExt; a build of
+# that module without a guard on the target stops there ("set_property could not find TARGET
+# CUDA::nvToolsExt", reported on a fresh Debian 12 with CUDA 13). Below 3.25 that branch never
+# runs; the range keeps 3.25's policies wherever CMake has them.
+cmake_minimum_required(VERSION 3.22...3.25)
 project(marchlab VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Research testbed for sphere tracing of signed distance functions")
 
@@ -9,6 +14,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(cmake/build_speed.cmake)
 
 # Every build runs on the machine that built it (README, CI), so tuning for its CPU is safe.
 option(MARCHLAB_NATIVE "Compile for this machine's CPU (-march=native)" ON)
@@ -73,19 +79,35 @@ find_package(nlohmann_json REQUIRED)
 # Optional CUDA backend: built when nvcc is found, with or without a GPU present (CI has nvcc
 # and no GPU: the kernels compile there, and the GPU tests skip).
 option(MARCHLAB_CUDA "Build the CUDA backend when nvcc is found" ON)
-include(CheckLanguage)
-check_language(CUDA)
-if(MARCHLAB_CUDA AND CMAKE_CUDA_COMPILER)
-  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-    set(CMAKE_CUDA_ARCHITECTURES 80 90) # A100 and H100/H200
+# Where CUDA cannot be used (no nvcc, an nvcc that cannot compile a test program with this host
+# compiler, no toolkit libraries), the build goes on without the CUDA backend and says why;
+# marchlab then says so at run time (cuda/render_cuda.h: kNotBuilt).
+if(MARCHLAB_CUDA)
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(NOT CMAKE_CUDA_COMPILER)
+    message(STATUS "CUDA backend: off (no working nvcc found; set CMAKE_CUDA_COMPILER to use one)")
+  else()
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES 80 90) # A100 and H100/H200
+    endif()
+    enable_language(CUDA)
+    # CMake 3.25 has no C++20 dialect flag for nvcc (12+ supports it): name it.
+    set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
+    set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
+    set(CMAKE_CUDA_STANDARD 20)
+    find_package(CUDAToolkit)
+    if(TARGET CUDA::cudart_static)
+      set(MARCHLAB_HAVE_CUDA ON)
+      message(STATUS "CUDA backend: on (nvcc ${CMAKE_CUDA_COMPILER_VERSION}, "
+                     "architectures ${CMAKE_CUDA_ARCHITECTURES})")
+    else()
+      message(WARNING "CUDA backend: off (nvcc ${CMAKE_CUDA_COMPILER} was found, but not the "
+                      "CUDA runtime library of its toolkit)")
+    endif()
   endif()
-  enable_language(CUDA)
-  # CMake 3.25 has no C++20 dialect flag for nvcc (12+ supports it): name it.
-  set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
-  set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
-  set(CMAKE_CUDA_STANDARD 20)
-  find_package(CUDAToolkit REQUIRED)
-  set(MARCHLAB_HAVE_CUDA ON)
+else()
+  message(STATUS "CUDA backend: off (MARCHLAB_CUDA=OFF)")
 endif()
 
 # Build provenance (commit, compiler, flags) regenerated on every build, recorded in outputs.

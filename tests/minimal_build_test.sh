@@ -3,15 +3,22 @@
 # have none of marchlab's other packages) still configures, builds and writes a speedup table.
 # Without it being checked here, a dependency added to the speedup path would first show on
 # the one scarce GPU run. CUDA is left out (the full build compiles it); this checks the
-# minimal target graph and that `marchlab speedup` runs from it.
+# minimal target graph and that `marchlab speedup` runs from it. It also checks that a
+# machine whose nvcc cannot compile gets a build without CUDA and a line saying why, not a
+# failed configure: the nvcc found here (CUDACXX) is one that always fails.
 #
 # Usage: tests/minimal_build_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
 rm -rf "$build"
-cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMARCHLAB_MINIMAL=ON \
-    -DMARCHLAB_CUDA=OFF -DMARCHLAB_NATIVE=OFF >"$build.log" 2>&1 ||
+mkdir -p "$build.bin"
+printf '#!/bin/sh\necho "nvcc: broken on purpose" >&2\nexit 1\n' >"$build.bin/nvcc"
+chmod +x "$build.bin/nvcc"
+CUDACXX="$build.bin/nvcc" cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DMARCHLAB_MINIMAL=ON -DMARCHLAB_NATIVE=OFF >"$build.log" 2>&1 ||
     { cat "$build.log"; exit 1; }
+grep -q 'CUDA backend: off (no working nvcc found' "$build.log" ||
+    { echo "configure did not say why CUDA is off:"; cat "$build.log"; exit 1; }
 cmake --build "$build" --target marchlab >>"$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
 # Only speedup is there: the other subcommands are not built.
 "$build/marchlab" --help | grep -q '^  speedup ' || { echo "no speedup subcommand"; exit 1; }
