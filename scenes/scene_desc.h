@@ -186,7 +186,7 @@ struct Scene {
     std::vector<Node> surfaces; // surface id = index here
 };
 
-// Name of a shape's type as written in scene files ("sphere", "smooth_union", ...).
+// Name of a shape's type in files ("sphere", ...), by the table in scenes/surface_reader.cpp.
 std::string shape_type_name(const Shape& shape);
 
 } // namespace scene
