@@ -26,6 +26,10 @@ add_library(marchlab_reference STATIC
   embree/solid.cpp
   embree/tracer.cpp
   embree/render_embree.cpp
+  povray/sdl_format.cpp
+  povray/material_writer.cpp
+  povray/csg_writer.cpp
+  povray/isosurface_writer.cpp
   povray/sdl_writer.cpp
   povray/povray_runner.cpp
   povray/render_povray.cpp

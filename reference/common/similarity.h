@@ -23,7 +23,10 @@ struct SimilarityD {
     SimilarityD then(const scene::Transform& child) const; // this o child
 };
 
-// Rx, then Ry, then Rz (right-handed, degrees).
+// The scene's rotation, R = Rz Ry Rx (about x first, then y, then z), from Euler angles in
+// degrees; each right-handed (counter-clockwise looking down the axis at the origin: Rz(90)
+// maps x to y), as POV-Ray's `rotate <x, y, z>` too. Column-major, as GLM. The one rotation of
+// every reference renderer and exporter (the marcher has its own, in float).
 glm::dmat3 rotation_deg(glm::dvec3 deg);
 
 } // namespace reference
