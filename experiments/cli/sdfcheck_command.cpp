@@ -4,6 +4,7 @@
 
 #include "experiments/common/format.h"
 #include "experiments/common/run_info.h"
+#include "experiments/sdfcheck/report.h"
 #include "experiments/sdfcheck/sdfcheck.h"
 
 #include <chrono>

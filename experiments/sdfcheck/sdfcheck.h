@@ -26,15 +26,17 @@
 // Errors are relative to max(|true distance|, Options::rel_floor): float32 evaluation at
 // coordinates of order 1 rounds by ~1e-7 absolute, which near the surface would otherwise read
 // as a large relative error although no marcher threshold (eps ~ 1e-4..1e-3) can see it.
+//
+// The pieces, one file each: sampling.h (the shell points), mesh_distance.h and
+// closest_point_on_triangle.h (Embree's point queries), csg_distance.h (exact hard CSG),
+// zero_set_distance.h (the numeric zero-set search), catalogue.h (the cases), report.h (the
+// markdown report). This header holds what a caller needs: a case, its options and result.
 #pragma once
-
-#include "reference/embree/solid.h"
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -102,76 +104,5 @@ Result check(const Case& c, const Options& o);
 // Options::paper_formulas, the paper's prism formula. Smooth rows get truth_error from the
 // self-check when Options::truth_self_check is set.
 std::vector<Result> run_all(const Options& o);
-
-struct Provenance {
-    std::string command, build, host; // build: run_info::build_json().dump()
-    Options options;
-    double seconds = 0.0;
-};
-std::string to_markdown(const std::vector<Result>& results, const Provenance& p);
-
-// --- The truths, exposed for the tests. ---
-
-// Closest distance to a triangle mesh (reference::Solid of kind Mesh, world vertices in double)
-// through Embree's rtcPointQuery; unsigned. Thread-safe after construction.
-class MeshDistance {
-public:
-    explicit MeshDistance(reference::Solid solid);
-    double operator()(glm::dvec3 p) const;
-    double brute_force(glm::dvec3 p) const;     // the same over every triangle, for tests
-    double signed_distance(glm::dvec3 p) const; // negative inside (reference::contains)
-
-private:
-    struct Impl;
-    std::shared_ptr<const Impl> impl_;
-};
-
-// Closest point of triangle abc to p, in double (Ericson 5.1.5).
-glm::dvec3 closest_point_on_triangle(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c);
-
-enum class CsgOp { Union, Intersection, Difference }; // Difference: box minus sphere
-
-// Exact signed distance to the boundary of (axis-aligned box of half extents b, centred at the
-// origin) op (sphere of centre c, radius r). The boundary is stratified into 2D patches (the
-// kept parts of the six faces and of the sphere), curves (kept parts of the 12 edges, the arcs
-// where the sphere cuts the face planes) and points (corners, edge-sphere intersections). The
-// closest boundary point is a critical point of the distance on its stratum: the foot point on
-// a face plane or the radial point of the sphere; the clamped foot on an edge line; the nearest
-// point of a cut circle; or a vertex. All of them are enumerated, those not on the result's
-// boundary discarded by exact inside tests, and the nearest kept. Generic configurations only
-// (no tangencies).
-double box_sphere_csg_distance(glm::dvec3 p, glm::dvec3 b, glm::dvec3 c, double r, CsgOp op);
-
-// Signed distance from p to the zero set of f (sign of f(p)), for surfaces without a closed
-// form. Construction puts seeds on the zero set: f on a grid of spacing h over [lo, hi], each
-// grid edge with a sign change bisected, bucketed in a uniform grid. A query:
-// 1. takes the seeds within 2h of the nearest one (2h > the seeds' covering radius) and keeps
-//    the discrete local minima of the distance among them (one per basin);
-// 2. runs a compass search over ray directions from p from each: a direction improves when the
-//    point at the current best distance lies across the zero set, and regula falsi on that ray
-//    gives a nearer zero;
-// 3. looks for a feature thinner than h beside the best basin (a dip of f on the sphere of the
-//    best distance, descended until it gets across);
-// 4. where the distance is not smooth at the result (a crease, an occlusion boundary: polling
-//    stalls in the V-shaped valley), polishes it by nested golden-section searches over a
-//    window of directions, zooming to ~1e-8 rad.
-// Every distance returned is that of an actual zero of f (float evaluation), so it is never
-// below the true distance by more than the float rounding of the points (~1e-7); a missed
-// basin or a stall would leave it above. Against box_sphere_csg_distance on hard CSG it agrees
-// to ~1e-7 (tests/experiments/sdfcheck_test.cpp; run_all's self-check).
-class ZeroSetDistance {
-public:
-    ZeroSetDistance(std::function<float(glm::vec3)> f, glm::dvec3 lo, glm::dvec3 hi, double h);
-    double operator()(glm::dvec3 p) const;
-    std::size_t seed_count() const { return seeds_.size(); }
-
-private:
-    std::function<float(glm::vec3)> f_;
-    double h_, cell_;
-    glm::dvec3 lo_;
-    glm::ivec3 dims_;
-    std::vector<glm::dvec3> seeds_;     // sorted by cell
-    std::vector<std::uint32_t> starts_; // seeds of cell i: [starts_[i], starts_[i + 1])
-};
 
 } // namespace sdfcheck

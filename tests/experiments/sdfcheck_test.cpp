@@ -3,8 +3,13 @@
 // function of marcher/ documented exact or bound never over-estimates the distance.
 #include "experiments/sdfcheck/sdfcheck.h"
 
+#include "experiments/sdfcheck/csg_distance.h"
+#include "experiments/sdfcheck/mesh_distance.h"
+#include "experiments/sdfcheck/report.h"
+#include "experiments/sdfcheck/zero_set_distance.h"
 #include "marcher/csg.h"
 #include "marcher/sdf.h"
+#include "reference/embree/solid.h"
 
 #include <catch2/catch.hpp>
 

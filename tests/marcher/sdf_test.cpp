@@ -3,7 +3,7 @@
 // Every primitive in sdf.h is documented as exact, so each one is compared, at thousands of
 // fixed-seed random points inside and around the shape, with a reference distance computed in
 // double precision from the documented geometry alone: polyhedra as triangle meshes written out
-// here with a closest-point-on-triangle routine of our own (Ericson, Real-Time Collision
+// here with sdfcheck's closest-point-on-triangle routine (Ericson, Real-Time Collision
 // Detection, 5.1.5), the capped cylinder from its lateral surface and cap disks, and the
 // remaining shapes from their closed forms. The reference is evaluated at the very float point
 // handed to the code under test, so only the code's own rounding and mistakes show.
@@ -11,6 +11,8 @@
 // Exactness also implies the Lipschitz constant 1 and |grad| = 1 almost everywhere; both are
 // sampled directly (random point pairs, central differences).
 #include "marcher/sdf.h"
+
+#include "experiments/sdfcheck/closest_point_on_triangle.h"
 
 #include <catch2/catch.hpp>
 
@@ -29,6 +31,7 @@ using glm::dvec2;
 using glm::dvec3;
 using glm::vec2;
 using glm::vec3;
+using sdfcheck::closest_point_on_triangle;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSqrt3 = 1.7320508075688772;
@@ -48,28 +51,6 @@ dvec3 closestOnSegment(dvec3 p, dvec3 a, dvec3 b) {
     const dvec3 ab = b - a;
     const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
     return a + t * ab;
-}
-
-// Closest point to p on the filled triangle abc, by Voronoi regions (Ericson 2005, 5.1.5).
-dvec3 closestOnTriangle(dvec3 p, dvec3 a, dvec3 b, dvec3 c) {
-    const dvec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0.0 && d2 <= 0.0) return a; // vertex region a
-    const dvec3 bp = p - b;
-    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0.0 && d4 <= d3) return b; // vertex region b
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab; // edge ab
-    const dvec3 cp = p - c;
-    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0.0 && d5 <= d6) return c; // vertex region c
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac; // edge ac
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) // edge bc
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double denom = 1.0 / (va + vb + vc); // face interior
-    return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
 using Tri = std::array<dvec3, 3>;
@@ -94,7 +75,7 @@ struct ConvexMesh {
         double d = kInf;
         bool inside = true;
         for (const Tri& t : tris) {
-            d = std::min(d, glm::length(p - closestOnTriangle(p, t[0], t[1], t[2])));
+            d = std::min(d, glm::length(p - closest_point_on_triangle(p, t[0], t[1], t[2])));
             dvec3 n = glm::cross(t[1] - t[0], t[2] - t[0]);
             if (glm::dot(n, interior - t[0]) > 0.0) n = -n; // make it point outward
             if (glm::dot(n, p - t[0]) > 0.0) inside = false;
@@ -257,14 +238,14 @@ constexpr int kPoints = 4000;
 
 // ---- Sanity of the reference itself -----------------------------------------------------------
 
-TEST_CASE("the reference closest-point-on-triangle routine agrees with brute force", "[sdf]") {
+TEST_CASE("sdfcheck's closest_point_on_triangle agrees with brute force", "[sdf]") {
     Sampler s(11);
     constexpr int kGrid = 200;
     for (int trial = 0; trial < 40; ++trial) {
         const dvec3 a(s.inBox(dvec3(-1.0), dvec3(1.0))), b(s.inBox(dvec3(-1.0), dvec3(1.0))),
             c(s.inBox(dvec3(-1.0), dvec3(1.0)));
         const dvec3 p(s.inBox(dvec3(-2.0), dvec3(2.0)));
-        const dvec3 q = closestOnTriangle(p, a, b, c);
+        const dvec3 q = closest_point_on_triangle(p, a, b, c);
         // The answer lies on the triangle: barycentric coordinates in [0, 1] and in its plane.
         const dvec3 n = glm::cross(b - a, c - a);
         const double area2 = glm::length(n);
@@ -445,7 +426,8 @@ TEST_CASE("udTriangle matches the distance to the nearest point of the filled tr
         CAPTURE(i, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
         checkExact([&](vec3 p) { return marcher::udTriangle(p, a, b, c); },
                    [&](dvec3 p) {
-                       return glm::length(p - closestOnTriangle(p, dvec3(a), dvec3(b), dvec3(c)));
+                       return glm::length(
+                           p - closest_point_on_triangle(p, dvec3(a), dvec3(b), dvec3(c)));
                    },
                    [&] { return s.inBox(dvec3(-2.0), dvec3(2.0)); }, 500, false);
     }

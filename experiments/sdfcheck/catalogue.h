@@ -1,0 +1,36 @@
+// The cases run_all checks: every primitive of marcher/sdf.h, every operator of marcher/csg.h
+// on one box and one sphere, the perturbed sphere's compiled leaf, and the paper's prism
+// formula, each with the truth that fits it (sdfcheck.h lists which).
+#pragma once
+
+#include "experiments/sdfcheck/csg_distance.h"
+#include "experiments/sdfcheck/sdfcheck.h"
+
+#include <vector>
+
+namespace sdfcheck {
+
+constexpr double kZeroSetH = 0.01; // grid spacing of the zero-set seeds
+
+// sdSphere, sdBox, sdTriPrism, sdCappedCylinder, sdPyramid, sdInfiniteCylinder, sdPlane and
+// udTriangle, all documented exact: closed forms or Embree on the exact mesh.
+std::vector<Case> primitive_cases(const Options& o);
+
+// opUnion, opIntersection or opDifference of the box and the sphere, documented bounds (exact
+// on one side only), against box_sphere_csg_distance.
+Case hard_csg_case(CsgOp op, const Options& o);
+
+// The smooth counterpart of hard_csg_case, documented a bound, against ZeroSetDistance on the
+// function itself; shell points are taken about the hard operation's surface. truth_error is
+// left for run_all's self-check to fill in.
+Case smooth_csg_case(CsgOp op, const Options& o);
+
+// The perturbed sphere as the marcher evaluates it (its raw value divided by the Lipschitz
+// bound, the bounding sphere far away) against the distance to the raw function's zero set.
+Case perturbed_sphere_case(const Options& o);
+
+// The paper's triangular-prism formula (2.2.3) with its centre at and off the origin, and
+// Inigo Quilez's bound it came from; documented Claim::None (reported, never failing).
+std::vector<Case> paper_cases(const Options& o);
+
+} // namespace sdfcheck

@@ -1,0 +1,20 @@
+// The markdown report of `marchlab sdfcheck` (results/sdfcheck.md): the command, build, host and
+// parameters it ran with, one table row per function, its parameters and truth, and the
+// definitions of the columns.
+#pragma once
+
+#include "experiments/sdfcheck/sdfcheck.h"
+
+#include <string>
+#include <vector>
+
+namespace sdfcheck {
+
+struct Provenance {
+    std::string command, build, host; // build: run_info::build_json().dump()
+    Options options;
+    double seconds = 0.0;
+};
+std::string to_markdown(const std::vector<Result>& results, const Provenance& p);
+
+} // namespace sdfcheck
