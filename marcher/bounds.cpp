@@ -61,6 +61,18 @@ Ball enclose(const Ball& a, const Ball& b) {
     return Ball{a.c + (r - a.r) / gap * (b.c - a.c), r};
 }
 
+namespace {
+
+// How far a smooth union can reach beyond the union of its children, in world units: the
+// polynomial smooth min lies at most k/4 below the hard min, and an n-ary smooth union is a
+// fold of n - 1 such blends (csg.h).
+float smooth_union_growth(const scene::Csg& csg, const Xf& xf) {
+    const bool blend = csg.op == scene::CsgOp::Union && csg.smooth && csg.k > 0.0f;
+    return blend ? 0.25f * csg.k * xf.s * float(csg.children.size() - 1) : 0.0f;
+}
+
+} // namespace
+
 std::optional<Ball> bounding_ball(const scene::Node& n, const Xf& parent) {
     const Xf xf = compose(parent, n.transform);
     const auto* csg = std::get_if<scene::Csg>(&n.shape);
@@ -81,8 +93,7 @@ std::optional<Ball> bounding_ball(const scene::Node& n, const Xf& parent) {
         if (!b) return std::nullopt; // a union with an unbounded child
         out = out ? enclose(*out, *b) : *b;
     }
-    if (out && csg->op == CsgOp::Union && csg->smooth && csg->k > 0.0f) // a fold of n - 1 blends
-        out->r += 0.25f * csg->k * xf.s * float(csg->children.size() - 1);
+    if (out) out->r += smooth_union_growth(*csg, xf);
     return out;
 }
 
@@ -99,8 +110,7 @@ public:
         if (!csg) return leaf(n, xf, inflate);
         using scene::CsgOp;
         if (csg->op == CsgOp::Difference) return node(csg->children.front(), xf, inflate);
-        const bool blend = csg->op == CsgOp::Union && csg->smooth && csg->k > 0.0f;
-        const float grow = blend ? 0.25f * csg->k * xf.s * float(csg->children.size() - 1) : 0.0f;
+        const float grow = smooth_union_growth(*csg, xf);
         for (size_t i = 0; i < csg->children.size(); ++i) {
             if (!node(csg->children[i], xf, inflate + grow)) return false;
             if (i > 0 &&

@@ -1,7 +1,13 @@
 // The CPU's batched SDF interpreter: the same postfix program evaluated at up to kBatch
 // points at once, structure-of-arrays. The opcode switch runs once per instruction per batch
-// instead of once per point, and each instruction's loop over the points vectorises. Every
-// lane computes exactly what evaluate() computes for its point.
+// instead of once per point. Every lane computes exactly what evaluate() computes for its point.
+//
+// What GCC 12 vectorises here (-O3 -march=native, -fopt-info-vec on trace_batch.cpp): the lane
+// loops of every combinator and of the Bound test, and those of six leaves (sphere, box,
+// triangular prism, capped cylinder, infinite cylinder, plane). The pyramid, the perturbed
+// sphere and the Mandelbulb stay scalar (GCC's reasons: "more than one data ref" in a vec3
+// copy, "no vectype" for a point load, "control flow in loop"), as do the Perlin sphere's
+// translated loop (a call left out of line) and the partial-skip fix-up in evaluate_batch.
 #pragma once
 
 #include "marcher/eval.h"

@@ -11,8 +11,10 @@
 #define MARCH_HD
 #endif
 
-// For small functions called inside the batched interpreter's lane loops: an out-of-line call
-// there stops the loop from vectorising (seen with udTriangle in sdPyramid).
+// For small functions called inside the batched interpreter's lane loops: a call left out of
+// line clobbers memory as far as the vectoriser knows, so its loop cannot vectorise (GCC 12's
+// -fopt-info-vec-missed shows it for sdPerlinSphere). Inlining is needed, not enough: the
+// pyramid's loops, udTriangle inlined, still do not vectorise (eval_batch.h).
 #if defined(__CUDACC__)
 #define MARCH_INLINE __forceinline__
 #elif defined(__GNUC__)
