@@ -121,11 +121,16 @@ add_custom_target(marchlab_build_info_gen
   BYPRODUCTS ${MARCHLAB_BUILD_INFO}
   COMMENT "Recording build provenance")
 
+# The layers, bottom to top (ARCHITECTURE.md); nothing includes upward (tests/layers/).
 add_subdirectory(scenes)
+add_subdirectory(image)
 add_subdirectory(marcher)
 add_subdirectory(reference)
 if(MARCHLAB_HAVE_CUDA)
   add_subdirectory(cuda)
+endif()
+if(NOT MARCHLAB_MINIMAL)
+  add_subdirectory(render)
 endif()
 add_subdirectory(experiments)
 

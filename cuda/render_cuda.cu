@@ -1,5 +1,8 @@
 #include "cuda/render_cuda.h"
 
+#include "marcher/pixel.h"
+#include "marcher/store_pixel.h"
+
 #include <cuda_runtime.h>
 
 #include <chrono>
@@ -51,12 +54,13 @@ struct Event {
     Event& operator=(const Event&) = delete;
 };
 
-__global__ void render_kernel(marcher::MarchParams mp, marcher::FrameView out, bool aovs) {
+__global__ void render_kernel(marcher::Frame frame, marcher::MarchParams mp, image::View out,
+                              bool aovs) {
     const int x = int(blockIdx.x * blockDim.x + threadIdx.x);
     const int y = int(blockIdx.y * blockDim.y + threadIdx.y);
     if (x >= out.width || y >= out.height) return;
     const auto& prog = *reinterpret_cast<const marcher::Program*>(c_program);
-    out.store(x, y, marcher::render_pixel(prog, mp, x, y, aovs), prog);
+    marcher::store_pixel(out, x, y, marcher::render_pixel(prog, frame, mp, x, y, aovs), prog);
 }
 
 } // namespace
@@ -116,7 +120,14 @@ KernelResources kernel_resources(Block block) {
 }
 
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
-                   const marcher::FrameView& host, Block block) {
+                   const marcher::RenderSettings& settings, const image::View& host, Block block) {
+    marcher::Frame frame;
+    try {
+        frame = marcher::make_frame(prog, settings);
+        marcher::check_view(settings, host);
+    } catch (const std::invalid_argument& e) {
+        throw CudaError(std::string("CUDA backend: ") + e.what());
+    }
     const Device dev = probe();
     if (!dev.available) throw CudaError("CUDA backend: " + dev.description);
     const std::string shape = std::to_string(block.x) + "x" + std::to_string(block.y);
@@ -152,15 +163,15 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
     }
     DeviceBuffer rgb(3 * n, true), z(n, host.z), normal(3 * n, host.normal), mask(n, host.mask),
         steps(n, host.steps), id(n, host.id);
-    marcher::FrameView dev_out{host.width, host.height, rgb.ptr,   z.ptr,
-                               normal.ptr, mask.ptr,    steps.ptr, id.ptr};
+    image::View dev_out{host.width, host.height, rgb.ptr,   z.ptr,
+                        normal.ptr, mask.ptr,    steps.ptr, id.ptr};
 
     const dim3 threads(unsigned(block.x), unsigned(block.y));
     const dim3 grid(unsigned((host.width + block.x - 1) / block.x),
                     unsigned((host.height + block.y - 1) / block.y));
     Event start, stop;
     check(cudaEventRecord(start.e), "cudaEventRecord");
-    render_kernel<<<grid, threads>>>(mp, dev_out, host.wants_aovs());
+    render_kernel<<<grid, threads>>>(frame, mp, dev_out, host.wants_aovs());
     check(cudaGetLastError(), "render kernel launch");
     check(cudaEventRecord(stop.e), "cudaEventRecord");
     check(cudaEventSynchronize(stop.e), "render kernel");

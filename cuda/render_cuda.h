@@ -7,7 +7,10 @@
 // CudaError with one clear line.
 #pragma once
 
-#include "marcher/frame_view.h"
+#include "image/view.h"
+#include "marcher/frame.h"
+#include "marcher/march.h"
+#include "marcher/program.h"
 
 #include <stdexcept>
 #include <string>
@@ -57,8 +60,10 @@ struct KernelResources {
 };
 KernelResources kernel_resources(Block block);
 
-// Renders into host planes (the same contract as render_cpu). Throws CudaError.
+// Renders into host planes (the same contract as render_cpu, settings and size included).
+// Throws CudaError.
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
-                   const marcher::FrameView& host_out, Block block = {});
+                   const marcher::RenderSettings& settings, const image::View& host_out,
+                   Block block = {});
 
 } // namespace cuda_backend

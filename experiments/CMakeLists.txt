@@ -1,5 +1,6 @@
-# Everything that runs the core: the image files, the marchlab CLI and its subcommands, and
-# the benchmarks. Each experiment writes into results/<name>/.
+# The top layer: the marchlab CLI and its subcommands (validate, sdfcheck, speedup, regress,
+# figures) and the benchmarks, above the render front end (render/). Each experiment writes
+# into results/<name>/.
 add_library(marchlab_run_info STATIC common/run_info.cpp common/text_file.cpp ${MARCHLAB_BUILD_INFO})
 add_dependencies(marchlab_run_info marchlab_build_info_gen)
 target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
@@ -16,27 +17,16 @@ if(MARCHLAB_MINIMAL)
   return()
 endif()
 
-add_library(marchlab_image STATIC image/aov_image.cpp)
-target_include_directories(marchlab_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_image PUBLIC OpenImageIO::OpenImageIO)
-
-add_library(marchlab_backends STATIC render/backend.cpp render/resources.cpp)
-target_include_directories(marchlab_backends PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_backends PUBLIC marchlab_marcher marchlab_reference marchlab_image)
-if(MARCHLAB_HAVE_CUDA)
-  target_link_libraries(marchlab_backends PUBLIC marchlab_cuda)
-endif()
-
 add_library(marchlab_validate STATIC validate/compare.cpp validate/figures.cpp validate/report.cpp)
 target_include_directories(marchlab_validate PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_validate PUBLIC marchlab_image marchlab_scenes marchlab_reference marchlab_run_info
+target_link_libraries(marchlab_validate PUBLIC marchlab_image_file marchlab_scenes marchlab_reference marchlab_run_info
                       nlohmann_json::nlohmann_json)
 
 add_subdirectory(sdfcheck)
 
 add_library(marchlab_regress STATIC regress/golden.cpp)
 target_include_directories(marchlab_regress PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_regress PUBLIC marchlab_image OpenImageIO::OpenImageIO)
+target_link_libraries(marchlab_regress PUBLIC marchlab_image_file OpenImageIO::OpenImageIO)
 
 add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command.cpp cli/figures_command.cpp
   cli/sdfcheck_command.cpp
@@ -45,7 +35,7 @@ add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command
   cli/march_options.cpp
   cli/progress.cpp)
 target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(marchlab PRIVATE marchlab_backends marchlab_validate marchlab_sdfcheck marchlab_run_info
+target_link_libraries(marchlab PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck marchlab_run_info
                       CLI11::CLI11)
 target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_regress)
 set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

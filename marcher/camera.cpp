@@ -4,14 +4,20 @@
 
 namespace marcher {
 
-Camera make_camera(glm::vec3 lookfrom, glm::vec3 lookat, glm::vec3 vup, float vfov_deg, int width,
-                   int height) {
+CameraPose make_camera_pose(glm::vec3 lookfrom, glm::vec3 lookat, glm::vec3 vup, float vfov_deg) {
+    CameraPose p;
+    p.origin = lookfrom;
+    p.w = glm::normalize(lookfrom - lookat);
+    p.u = glm::normalize(glm::cross(vup, p.w));
+    p.v = glm::cross(p.w, p.u);
+    p.half_height = std::tan(0.5f * glm::radians(vfov_deg));
+    return p;
+}
+
+Camera make_camera(const CameraPose& pose, int width, int height) {
     Camera c;
-    c.origin = lookfrom;
-    c.w = glm::normalize(lookfrom - lookat);
-    c.u = glm::normalize(glm::cross(vup, c.w));
-    c.v = glm::cross(c.w, c.u);
-    c.half_height = std::tan(0.5f * glm::radians(vfov_deg));
+    c.origin = pose.origin, c.u = pose.u, c.v = pose.v, c.w = pose.w;
+    c.half_height = pose.half_height;
     c.half_width = c.half_height * float(width) / float(height);
     c.width = width;
     c.height = height;

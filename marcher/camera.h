@@ -15,6 +15,14 @@ struct Ray {
     glm::vec3 dir; // unit length
 };
 
+// Where the camera stands and looks, whatever the image size: compiled into the Program.
+struct CameraPose {
+    glm::vec3 origin{0.0f};
+    glm::vec3 u{1.0f, 0.0f, 0.0f}, v{0.0f, 1.0f, 0.0f}, w{0.0f, 0.0f, 1.0f}; // right, up, back
+    float half_height = 1.0f;                                                // tan(vfov/2)
+};
+
+// The pose for one image size: the rays of a render (frame.h).
 struct Camera {
     glm::vec3 origin{0.0f};
     glm::vec3 u{1.0f, 0.0f, 0.0f}, v{0.0f, 1.0f, 0.0f}, w{0.0f, 0.0f, 1.0f}; // right, up, back
@@ -28,8 +36,8 @@ struct Camera {
     }
 };
 
-// Host: the camera for the given view and image size.
-Camera make_camera(glm::vec3 lookfrom, glm::vec3 lookat, glm::vec3 vup, float vfov_deg, int width,
-                   int height);
+// Host: the pose for the given view; the camera for that pose and an image size.
+CameraPose make_camera_pose(glm::vec3 lookfrom, glm::vec3 lookat, glm::vec3 vup, float vfov_deg);
+Camera make_camera(const CameraPose& pose, int width, int height);
 
 } // namespace marcher

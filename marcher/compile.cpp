@@ -209,18 +209,17 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
     }
 
     const auto& cam = scene.camera;
-    prog->camera = make_camera(cam.lookfrom, cam.lookat, cam.vup, cam.vfov_deg, scene.image.width,
-                               scene.image.height);
-    prog->spp = scene.image.spp;
-    prog->seed = scene.image.seed;
+    prog->camera = make_camera_pose(cam.lookfrom, cam.lookat, cam.vup, cam.vfov_deg);
 
     // Without bounds first: that is the scene's own size, and its errors are the user's. If
     // the bounds then overflow the program, the scene is rendered without them.
     code(*prog, scene, false);
+    prog->options = {.bounds = false, .clip = options.clip};
     if (options.clip) build_regions(scene, prog->regions);
     if (options.bounds) {
         try {
             code(*prog, scene, true);
+            prog->options.bounds = true;
         } catch (const CompileError&) {
             code(*prog, scene, false);
         }

@@ -16,17 +16,8 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-struct CompileOptions {
-    // Guard costly operands of hard unions with bounding spheres (Op::Bound, bounds.h). The
-    // distances are unchanged; only work is saved.
-    bool bounds = true;
-    // Build the ray-clipping regions (Program::regions, ray_clip.h); without them rays are
-    // marched from t = 0.
-    bool clip = true;
-};
-
-// The scene's image settings (size, spp, seed) are taken as they stand in `scene`: callers
-// apply command-line overrides to the description first.
+// The scene's image settings (size, spp, seed) are not compiled in: each render is given its
+// own (frame.h), the scene file's or others.
 std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options = {});
 
 } // namespace marcher

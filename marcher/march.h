@@ -3,11 +3,11 @@
 
 #include "marcher/eval.h"
 
-#include <cfloat>
-
 namespace marcher {
 
-// Every parameter of the march. Printed into every result file that depends on it.
+// Every parameter of the march. Printed into every result file that depends on it. (What is
+// built into the Program, bounding spheres and clipping regions, is compile_options.h's; the
+// presets that set both are preset.h's.)
 struct MarchParams {
     float eps = 1e-5f;      // hit when d < eps (this includes d < 0: stepped inside)
     float min_step = 0.0f;  // each step advances t by max(omega d, min_step)
@@ -15,36 +15,7 @@ struct MarchParams {
     int max_steps = 1000;   // miss once this many SDF evaluations found no hit
     float normal_h = 1e-4f; // central-difference step of the gradient
     float omega = 1.0f;     // over-relaxation (Keinert et al. 2014); 1 is plain sphere tracing
-    bool bounds = false;    // compile bounding spheres that skip far subtrees (compile.h)
-    bool clip = false;      // march only where the ray meets the bounding regions (ray_clip.h)
 };
-
-// The default: converge onto the surface. eps 1e-5 is ~40 float ulps at t = 2 (well above
-// rounding noise) and gives depth errors <= eps / |cos theta|; no minimum step, so hits lie
-// outside the surface, not past it; t_max and max_steps bound every ray's work. Relaxed steps
-// (omega 1.6, with the overlap fallback), bounding spheres and ray clipping change how fast a
-// ray gets there, not where it stops: a hit is still a point outside the surface with d < eps.
-MARCH_HD inline MarchParams precise_preset() {
-    MarchParams p;
-    p.omega = 1.6f;
-    p.bounds = true;
-    p.clip = true;
-    return p;
-}
-
-// The paper's semantics (and its authors' code): near_zero is machine epsilon, the step is at
-// least 0.001, t_max 1000, no practical cap on steps, no relaxation and no bounds. Since d
-// rarely drops below machine epsilon, hits come from overshooting into the surface, up to
-// 0.001 inside it.
-MARCH_HD inline MarchParams paper_preset() {
-    MarchParams p;
-    p.eps = FLT_EPSILON;
-    p.min_step = 1e-3f;
-    p.t_max = 1000.0f;
-    p.max_steps = 1 << 24;
-    p.normal_h = 1e-3f;
-    return p;
-}
 
 struct Hit {
     bool hit;
@@ -80,7 +51,7 @@ struct MarchState {
     MarchState() = default;
     MARCH_HD MarchState(const Program& prog, const MarchParams& mp, const Ray& ray)
         : t_stop(mp.t_max), omega(mp.omega) {
-        if (!mp.clip) return;
+        // Without regions (not compiled, or overflowed) the interval is [0, infinity).
         const Interval clip = ray_interval(prog.regions, mp.eps, ray);
         if (clip.lo > clip.hi) {
             t_stop = 0.0f;

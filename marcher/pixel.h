@@ -4,6 +4,7 @@
 #pragma once
 
 #include "marcher/cloud.h"
+#include "marcher/frame.h"
 #include "marcher/march.h"
 #include "marcher/rng.h"
 
@@ -52,11 +53,11 @@ MARCH_HD inline Trace trace(const Program& prog, const MarchParams& mp, const Ra
 
 // Sample position in image coordinates: the pixel centre for spp = 1, else uniform in the
 // pixel from the counter-based hash of (pixel, sample, seed).
-MARCH_HD inline glm::vec2 sample_position(int x, int y, int sample, const Program& prog) {
-    if (prog.spp == 1) return {float(x) + 0.5f, float(y) + 0.5f};
-    const auto pixel = std::uint32_t(y) * std::uint32_t(prog.camera.width) + std::uint32_t(x);
-    return {float(x) + sample_uniform(pixel, sample, prog.seed, 0),
-            float(y) + sample_uniform(pixel, sample, prog.seed, 1)};
+MARCH_HD inline glm::vec2 sample_position(int x, int y, int sample, const Frame& f) {
+    if (f.spp == 1) return {float(x) + 0.5f, float(y) + 0.5f};
+    const auto pixel = std::uint32_t(y) * std::uint32_t(f.camera.width) + std::uint32_t(x);
+    return {float(x) + sample_uniform(pixel, sample, f.seed, 0),
+            float(y) + sample_uniform(pixel, sample, f.seed, 1)};
 }
 
 // Miss value of the Z AOV: finite (no Inf in output files) and far beyond any t_max, like
@@ -80,30 +81,30 @@ struct PixelResult {
 
 // The rays of a pixel: its spp sample rays, then, when AOVs are wanted and spp > 1, the
 // pixel-centre ray (for spp = 1 the one sample is the centre).
-MARCH_HD inline int pixel_ray_count(const Program& prog, bool want_aovs) {
-    return prog.spp + (want_aovs && prog.spp > 1 ? 1 : 0);
+MARCH_HD inline int pixel_ray_count(const Frame& f, bool want_aovs) {
+    return f.spp + (want_aovs && f.spp > 1 ? 1 : 0);
 }
-MARCH_HD inline Ray pixel_ray(const Program& prog, int x, int y, int k) {
-    if (k >= prog.spp) return prog.camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-    const glm::vec2 xy = sample_position(x, y, k, prog);
-    return prog.camera.ray(xy.x, xy.y);
+MARCH_HD inline Ray pixel_ray(const Frame& f, int x, int y, int k) {
+    if (k >= f.spp) return f.camera.ray(float(x) + 0.5f, float(y) + 0.5f);
+    const glm::vec2 xy = sample_position(x, y, k, f);
+    return f.camera.ray(xy.x, xy.y);
 }
 // Which of the pixel's rays gives the AOVs.
-MARCH_HD inline int center_ray_index(const Program& prog) {
-    return prog.spp == 1 ? 0 : prog.spp;
+MARCH_HD inline int center_ray_index(const Frame& f) {
+    return f.spp == 1 ? 0 : f.spp;
 }
 
 // The paper's Algorithm 1 for one pixel, one ray at a time (the CUDA kernel's path).
-MARCH_HD inline PixelResult render_pixel(const Program& prog, const MarchParams& mp, int x, int y,
-                                         bool want_aovs) {
+MARCH_HD inline PixelResult render_pixel(const Program& prog, const Frame& f, const MarchParams& mp,
+                                         int x, int y, bool want_aovs) {
     PixelResult r;
-    for (int s = 0; s < prog.spp; ++s) {
-        const Trace tr = trace(prog, mp, pixel_ray(prog, x, y, s));
+    for (int s = 0; s < f.spp; ++s) {
+        const Trace tr = trace(prog, mp, pixel_ray(f, x, y, s));
         r.add_sample(tr);
-        if (want_aovs && s == center_ray_index(prog)) r.center = tr;
+        if (want_aovs && s == center_ray_index(f)) r.center = tr;
     }
-    r.finish(prog.spp);
-    if (want_aovs && prog.spp > 1) r.center = trace(prog, mp, pixel_ray(prog, x, y, prog.spp));
+    r.finish(f.spp);
+    if (want_aovs && f.spp > 1) r.center = trace(prog, mp, pixel_ray(f, x, y, f.spp));
     return r;
 }
 

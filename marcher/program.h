@@ -10,6 +10,7 @@
 #pragma once
 
 #include "marcher/camera.h"
+#include "marcher/compile_options.h"
 #include "marcher/hd.h"
 #include "marcher/material.h"
 #include "marcher/noise.h"
@@ -72,6 +73,11 @@ inline constexpr int kMaxMaterials = 64;
 inline constexpr int kMaxLights = 16;
 
 struct Program {
+    // How compile() built this. bounds is false where the guards would have overflowed the
+    // capacities and were left out; clip is true where regions were built (they may still be
+    // empty, which marches every ray from t = 0).
+    CompileOptions options;
+
     int count = 0;       // instructions used
     int stack_depth = 0; // the largest evaluation stack the code needs (<= kMaxStack)
     Instr code[kMaxInstructions];
@@ -85,9 +91,7 @@ struct Program {
     Background background;
     PerlinTable noise; // for Perlin-displaced surfaces and Perlin clouds
 
-    Camera camera;
-    int spp = 1;
-    std::uint32_t seed = 0;
+    CameraPose camera; // the image size, spp and seed are the render's (frame.h)
 };
 
 } // namespace marcher

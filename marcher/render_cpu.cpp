@@ -1,5 +1,6 @@
 #include "marcher/render_cpu.h"
 
+#include "marcher/store_pixel.h"
 #include "marcher/trace_batch.h"
 
 #include <tbb/blocked_range2d.h>
@@ -21,28 +22,28 @@ struct Partial {
 
 // One tile: all rays of its pixels traced in one batch, then gathered per pixel in the
 // order render_pixel() uses.
-void render_tile(const Program& prog, const MarchParams& mp, const FrameView& out,
+void render_tile(const Program& prog, const Frame& f, const MarchParams& mp, const image::View& out,
                  const tbb::blocked_range2d<int>& r, bool aovs, Partial& acc) {
     thread_local std::vector<Ray> rays;
     thread_local std::vector<Trace> traces;
-    const int per_pixel = pixel_ray_count(prog, aovs);
+    const int per_pixel = pixel_ray_count(f, aovs);
     const size_t n = size_t(r.rows().size()) * size_t(r.cols().size()) * size_t(per_pixel);
     rays.resize(n);
     traces.resize(n);
     size_t k = 0;
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
         for (int x = r.cols().begin(); x < r.cols().end(); ++x)
-            for (int s = 0; s < per_pixel; ++s) rays[k++] = pixel_ray(prog, x, y, s);
+            for (int s = 0; s < per_pixel; ++s) rays[k++] = pixel_ray(f, x, y, s);
     trace_batch(prog, mp, rays.data(), int(n), traces.data());
 
     k = 0;
     for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
         for (int x = r.cols().begin(); x < r.cols().end(); ++x, k += size_t(per_pixel)) {
             PixelResult px;
-            for (int s = 0; s < prog.spp; ++s) px.add_sample(traces[k + size_t(s)]);
-            px.finish(prog.spp);
-            if (aovs) px.center = traces[k + size_t(center_ray_index(prog))];
-            out.store(x, y, px, prog);
+            for (int s = 0; s < f.spp; ++s) px.add_sample(traces[k + size_t(s)]);
+            px.finish(f.spp);
+            if (aovs) px.center = traces[k + size_t(center_ray_index(f))];
+            store_pixel(out, x, y, px, prog);
             acc.steps += px.steps;
             acc.max_steps = std::max(acc.max_steps, px.max_steps);
         }
@@ -51,8 +52,10 @@ void render_tile(const Program& prog, const MarchParams& mp, const FrameView& ou
 
 } // namespace
 
-RenderStats render_cpu(const Program& prog, const MarchParams& mp, const FrameView& out,
-                       const CpuOptions& opt) {
+RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderSettings& settings,
+                       const image::View& out, const CpuOptions& opt) {
+    const Frame f = make_frame(prog, settings);
+    check_view(settings, out);
     tbb::combinable<Partial> partial;
     const bool aovs = out.wants_aovs();
     const int tile = std::max(1, opt.tile);
@@ -60,7 +63,7 @@ RenderStats render_cpu(const Program& prog, const MarchParams& mp, const FrameVi
 
     auto body = [&](const tbb::blocked_range2d<int>& r) {
         if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) return;
-        render_tile(prog, mp, out, r, aovs, partial.local());
+        render_tile(prog, f, mp, out, r, aovs, partial.local());
         if (opt.pixels_done)
             opt.pixels_done->fetch_add(std::int64_t(r.rows().size()) * r.cols().size(),
                                        std::memory_order_relaxed);
@@ -71,7 +74,7 @@ RenderStats render_cpu(const Program& prog, const MarchParams& mp, const FrameVi
 
     RenderStats s;
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    s.rays = std::int64_t(out.width) * out.height * prog.spp;
+    s.rays = std::int64_t(out.width) * out.height * f.spp;
     partial.combine_each([&](const Partial& p) {
         s.steps += p.steps;
         s.max_steps = std::max(s.max_steps, p.max_steps);

@@ -3,7 +3,10 @@
 // any thread count; threads = 1 is the serial baseline of the paper's speedup table.
 #pragma once
 
-#include "marcher/frame_view.h"
+#include "image/view.h"
+#include "marcher/frame.h"
+#include "marcher/march.h"
+#include "marcher/program.h"
 
 #include <atomic>
 #include <cstdint>
@@ -28,7 +31,9 @@ struct RenderStats {
     double mrays_per_second() const { return seconds > 0.0 ? double(rays) / seconds * 1e-6 : 0.0; }
 };
 
-RenderStats render_cpu(const Program& prog, const MarchParams& mp, const FrameView& out,
-                       const CpuOptions& opt = {});
+// Renders `settings` (size, spp, seed) of the compiled scene into `out`, whose size must be
+// the settings' (std::invalid_argument otherwise).
+RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderSettings& settings,
+                       const image::View& out, const CpuOptions& opt = {});
 
 } // namespace marcher

@@ -1,4 +1,4 @@
-# Independent reference renderers. They read scenes/ and write experiments/image/, and never
+# Independent reference renderers. They read scenes/ and write image/, and never
 # include marcher/. POV-Ray and Blender are external programs (`povray`, `blender`, found on
 # PATH at run time), so their exporters and runners need nothing at build time.
 
@@ -38,5 +38,5 @@ add_library(marchlab_reference STATIC
   blender/render_blender.cpp)
 target_include_directories(marchlab_reference PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(marchlab_reference PUBLIC marchlab_run_program marchlab_scenes marchlab_image
+target_link_libraries(marchlab_reference PUBLIC marchlab_run_program marchlab_scenes marchlab_image_file
                       glm::glm TBB::tbb embree)

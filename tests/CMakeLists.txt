@@ -1,17 +1,24 @@
 # Catch2 (v2, Debian's) tests through CTest; files mirror the sources they test.
 
+# Where the tests find the checkout and marchlab (tests/support/test_paths.h): generated into
+# one source, so that no other test file's compile depends on the checkout's path.
+file(READ support/test_paths.cpp.in test_paths_in)
+string(CONFIGURE "${test_paths_in}" test_paths_src @ONLY)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT "${test_paths_src}")
+add_library(marchlab_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
+target_include_directories(marchlab_test_paths PUBLIC ${PROJECT_SOURCE_DIR})
+
 # GPU against CPU images, and the render kernel's resources: each skips (exit 77) with the
 # reason where no GPU is usable, as in CI.
 if(MARCHLAB_HAVE_CUDA)
   add_executable(cuda_gpu_agreement cuda/gpu_agreement_test.cpp)
-  target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher)
-  target_compile_definitions(cuda_gpu_agreement PRIVATE MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher
+                        marchlab_test_paths)
   add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
   set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
   add_executable(cuda_kernel_resources cuda/kernel_resources_test.cpp)
-  target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher)
-  target_compile_definitions(cuda_kernel_resources PRIVATE
-                             MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher
+                        marchlab_test_paths)
   add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
   set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77)
 endif()
@@ -26,23 +33,64 @@ include(Catch)
 
 add_library(marchlab_test_main STATIC test_main.cpp)
 target_link_libraries(marchlab_test_main PUBLIC Catch2::Catch2)
+# Catch2's single header is most of a test file's compile time: it is parsed once, here, and
+# every test binary reuses that precompiled header (one per binary cost as much as it saved).
+# test_main.cpp must see CATCH_CONFIG_MAIN before the header, so the PCH has its own target.
+add_library(marchlab_catch_pch OBJECT catch_pch.cpp)
+target_link_libraries(marchlab_catch_pch PRIVATE Catch2::Catch2)
+target_precompile_headers(marchlab_catch_pch PRIVATE <catch2/catch.hpp>)
 
-# One executable per source area; each Catch2 test case becomes one CTest test.
-function(marchlab_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE marchlab_test_main marchlab_marcher marchlab_image
-                        marchlab_run_info marchlab_reference marchlab_validate)
-  target_compile_definitions(${name} PRIVATE
-    MARCHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MARCHLAB_BINARY="$<TARGET_FILE:marchlab>")
+# One executable per layer, linking that layer (and what its tests use for truth) only; each
+# Catch2 test case becomes one CTest test, labelled with its layer. Cases that run POV-Ray or
+# Blender themselves (Catch2 tag [external]) are labelled `external` as well: their time is
+# the external program's, so the sanitizer build leaves them out (tests/run.sh). A case whose
+# external renderer is missing says so (tests/support/external_program.h) and is reported
+# skipped, not passed.
+# marchlab_test(NAME LAYER [EXTERNAL | EXTERNAL_ONLY] SOURCES...): EXTERNAL when the binary
+# also has [external] cases, EXTERNAL_ONLY when it has nothing else (Catch2 warns about an
+# empty test spec).
+function(marchlab_test name layer)
+  cmake_parse_arguments(arg "EXTERNAL;EXTERNAL_ONLY" "" "" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE marchlab_test_main marchlab_test_paths)
+  target_precompile_headers(${name} REUSE_FROM marchlab_catch_pch)
   add_dependencies(${name} marchlab)
-  # A case whose external renderer is missing says so (tests/support/external_program.h) and
-  # is reported skipped, not passed.
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES
-                       SKIP_REGULAR_EXPRESSION "is not installed \\(apt-get install")
+  set(skip SKIP_REGULAR_EXPRESSION "is not installed \\(apt-get install")
+  if(NOT arg_EXTERNAL_ONLY)
+    catch_discover_tests(${name} TEST_SPEC "~[external]"
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES LABELS ${layer} ${skip})
+  endif()
+  if(arg_EXTERNAL OR arg_EXTERNAL_ONLY)
+    # PROPERTIES cannot carry a list (Catch's script splits it), so the two labels are set by
+    # a CTest include file read after the discovered tests.
+    catch_discover_tests(${name} TEST_SPEC "[external]" TEST_LIST ${name}_external
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES ${skip})
+    set(labels ${CMAKE_CURRENT_BINARY_DIR}/${name}_external_labels.cmake)
+    file(WRITE ${labels} "if(${name}_external)\n"
+         "  set_tests_properties(\${${name}_external} PROPERTIES LABELS \"${layer};external\")\n"
+         "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels})
+  endif()
 endfunction()
 
-marchlab_test(marcher_tests
+marchlab_test(scenes_tests scenes
+  scenes/loader_test.cpp
+  scenes/bad_scenes_test.cpp)
+target_link_libraries(scenes_tests PRIVATE marchlab_scenes)
+# Under the sanitizers the CLI refuses a few representative bad scenes (each process start is
+# slow there); the loader test still reads every one of them in-process.
+if(MARCHLAB_SANITIZE)
+  target_compile_definitions(scenes_tests PRIVATE MARCHLAB_CLI_REPRESENTATIVE_ONLY=1)
+endif()
+
+marchlab_test(image_tests image
+  image/image_file_test.cpp)
+target_link_libraries(image_tests PRIVATE marchlab_image_file)
+
+# sdf_test.cpp takes its polyhedra's true distances from sdfcheck's closest-point routine.
+marchlab_test(marcher_tests marcher
   marcher/sdf_test.cpp
   marcher/csg_test.cpp
   marcher/march_test.cpp
@@ -54,22 +102,11 @@ marchlab_test(marcher_tests
   marcher/sdf_procedural_test.cpp
   marcher/cloud_test.cpp
   marcher/bounds_test.cpp)
-marchlab_test(scenes_tests
-  scenes/loader_test.cpp
-  scenes/bad_scenes_test.cpp)
-marchlab_test(experiments_tests
-  experiments/aov_image_test.cpp
-  experiments/compare_test.cpp
-  experiments/render_command_test.cpp
-  experiments/validate_command_test.cpp
-  experiments/sdfcheck_test.cpp
-  experiments/speedup_test.cpp
-  experiments/regress_test.cpp
-  experiments/hardening_test.cpp
-  experiments/convention_test.cpp
-  support/render_agreement_test.cpp)
-target_link_libraries(experiments_tests PRIVATE marchlab_sdfcheck marchlab_backends marchlab_speedup marchlab_regress)
-marchlab_test(reference_tests
+target_link_libraries(marcher_tests PRIVATE marchlab_marcher marchlab_sdfcheck)
+
+# The references against hand-computed rays and each other; the image comparisons come from
+# experiments/validate, the marcher's images for the isosurface checks from marcher/.
+marchlab_test(reference_tests reference EXTERNAL
   reference/interval_test.cpp
   reference/tracer_test.cpp
   reference/run_program_test.cpp
@@ -78,6 +115,23 @@ marchlab_test(reference_tests
   reference/render_povray_test.cpp
   reference/scene_export_test.cpp
   reference/render_blender_test.cpp)
+target_link_libraries(reference_tests PRIVATE marchlab_reference marchlab_marcher marchlab_validate)
+
+marchlab_test(render_tests render EXTERNAL_ONLY
+  render/convention_test.cpp)
+target_link_libraries(render_tests PRIVATE marchlab_render)
+
+marchlab_test(experiments_tests experiments
+  experiments/compare_test.cpp
+  experiments/render_command_test.cpp
+  experiments/validate_command_test.cpp
+  experiments/sdfcheck_test.cpp
+  experiments/speedup_test.cpp
+  experiments/regress_test.cpp
+  experiments/hardening_test.cpp
+  support/render_agreement_test.cpp)
+target_link_libraries(experiments_tests PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck
+                      marchlab_speedup marchlab_regress marchlab_image_file)
 
 # The scene fuzzer's bounded run (clang sanitizer build only).
 if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -91,6 +145,7 @@ if(NOT MARCHLAB_SANITIZE)
   add_test(NAME regress_golden_images
            COMMAND marchlab regress --out ${CMAKE_CURRENT_BINARY_DIR}/regress
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(regress_golden_images PROPERTIES LABELS experiments)
 endif()
 
 # The marcher's accuracy against the exact Embree reference on every canonical analytic
@@ -101,6 +156,7 @@ add_test(NAME validate_canonical_scenes_precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-precise
                  --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
 
 # Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
 # depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
@@ -112,6 +168,9 @@ add_test(NAME validate_four_renderers
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-four-way
                  --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The longest tests carry a COST, so that CTest starts them first and the short ones fill the
+# other core (on a clean build there is no CTestCostData.txt to order by).
+set_tests_properties(validate_four_renderers PROPERTIES LABELS "experiments;external" COST 40)
 
 # The minimal build that experiments/gpu/run.sh makes on GPU machines still builds and runs
 # (not in the sanitizer build: it is a build check, not a check of code).
@@ -119,13 +178,32 @@ if(NOT MARCHLAB_SANITIZE)
   add_test(NAME minimal_build_runs_speedup
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build_test.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/minimal)
-  set_tests_properties(minimal_build_runs_speedup PROPERTIES TIMEOUT 600)
+  set_tests_properties(minimal_build_runs_speedup PROPERTIES TIMEOUT 600 LABELS house COST 60)
+  # A fresh Debian 12 with CUDA 13 configures (the top CMakeLists.txt's minimum says why).
+  add_test(NAME configure_with_cuda13_and_cmake_3_25
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cuda13_configure_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/cuda13-configure)
+  set_tests_properties(configure_with_cuda13_and_cmake_3_25 PROPERTIES
+                       LABELS house SKIP_RETURN_CODE 77 COST 10)
 endif()
 
-# Style: every C++ source is clang-formatted (.clang-format at the top).
-find_program(CLANG_FORMAT clang-format)
-if(CLANG_FORMAT)
-  add_test(NAME clang_format
-           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSRC=${PROJECT_SOURCE_DIR}
-                   -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+# The house rules, which no build changes (so not again in the sanitizer build): every C++
+# source is clang-formatted (.clang-format at the top), and every include runs down the layers
+# of ARCHITECTURE.md (the checker first shows that it catches a planted upward include).
+if(NOT MARCHLAB_SANITIZE)
+  find_program(CLANG_FORMAT clang-format)
+  if(CLANG_FORMAT)
+    add_test(NAME clang_format
+             COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSRC=${PROJECT_SOURCE_DIR}
+                     -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+    set_tests_properties(clang_format PROPERTIES LABELS house)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layers_checker_catches_an_upward_include
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
+                   --self-test)
+  add_test(NAME layers
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(layers_checker_catches_an_upward_include layers PROPERTIES LABELS house)
 endif()

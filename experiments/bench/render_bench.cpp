@@ -47,7 +47,7 @@ struct Target {
     scene::Scene desc;
     std::unique_ptr<marcher::Program> prog;
     std::vector<float> rgb; // touched once here, so no page faults land in the timing
-    marcher::FrameView view;
+    image::View view;
 };
 
 void BM_render(benchmark::State& state, const Target* t, marcher::MarchParams mp, int threads,
@@ -55,14 +55,15 @@ void BM_render(benchmark::State& state, const Target* t, marcher::MarchParams mp
     marcher::CpuOptions opt;
     opt.threads = threads;
     if (!*warmed) { // untimed, before the first repetition only
-        marcher::render_cpu(*t->prog, mp, t->view, opt);
+        marcher::render_cpu(*t->prog, mp, t->desc.image, t->view, opt);
         *warmed = true;
     }
     std::int64_t rays = 0, steps = 0;
     double seconds = 0.0;
     int max_steps = 0;
     for (auto _ : state) {
-        const marcher::RenderStats s = marcher::render_cpu(*t->prog, mp, t->view, opt);
+        const marcher::RenderStats s =
+            marcher::render_cpu(*t->prog, mp, t->desc.image, t->view, opt);
         rays += s.rays;
         steps += s.steps;
         seconds += s.seconds;
@@ -102,27 +103,20 @@ void BM_embree(benchmark::State& state, const Target* t, int threads, bool* warm
 // The march variants compared: plain sphere tracing, each acceleration alone, all of them.
 struct Variant {
     const char* name;
-    marcher::MarchParams mp;
+    marcher::Preset preset;
 };
 std::vector<Variant> variants() {
-    marcher::MarchParams plain = marcher::precise_preset();
-    plain.omega = 1.0f, plain.bounds = false, plain.clip = false;
-    marcher::MarchParams relax = plain, bounds = plain, clip = plain;
-    relax.omega = marcher::precise_preset().omega;
-    bounds.bounds = true;
-    clip.clip = true;
+    marcher::Preset plain = marcher::precise_preset();
+    plain.march.omega = 1.0f, plain.compile = {.bounds = false, .clip = false};
+    marcher::Preset relax = plain, bounds = plain, clip = plain;
+    relax.march.omega = marcher::precise_preset().march.omega;
+    bounds.compile.bounds = true;
+    clip.compile.clip = true;
     return {{"plain", plain},
             {"relax", relax},
             {"bounds", bounds},
             {"clip", clip},
             {"precise", marcher::precise_preset()}};
-}
-
-// The program for a variant: bounds are compiled in (or not); clipping regions always are
-// (MarchParams::clip decides whether they are used).
-std::unique_ptr<marcher::Program> compile_for(const scene::Scene& s,
-                                              const marcher::MarchParams& mp) {
-    return marcher::compile(s, {.bounds = mp.bounds, .clip = true});
 }
 
 bool analytic(const scene::Scene& s) {
@@ -148,10 +142,10 @@ int main(int argc, char** argv) {
     const std::vector<Variant> vs = variants();
     // Targets live until the benchmarks have run; one per (scene, variant).
     std::vector<std::unique_ptr<Target>> targets;
-    auto make_target = [&](const std::string& path, const marcher::MarchParams& mp) -> Target* {
+    auto make_target = [&](const std::string& path, const marcher::Preset& p) -> Target* {
         auto t = std::make_unique<Target>();
         t->desc = scene::load_scene(path);
-        t->prog = compile_for(t->desc, mp);
+        t->prog = marcher::compile(t->desc, p.compile);
         const int w = t->desc.image.width, h = t->desc.image.height;
         t->rgb.assign(size_t(w) * size_t(h) * 3, 0.0f);
         t->view.width = w, t->view.height = h, t->view.rgb = t->rgb.data();
@@ -168,16 +162,16 @@ int main(int argc, char** argv) {
         const std::string base = "render/spheres_" + std::to_string(spheres->desc.image.width) +
                                  "x" + std::to_string(spheres->desc.image.height) + "_" +
                                  std::to_string(spheres->desc.image.spp) + "spp/";
-        Target* plain = make_target(path, vs.front().mp);
+        Target* plain = make_target(path, vs.front().preset);
         for (const int threads : {1, all}) {
             const std::string th = "/threads:" + std::string(threads == 1 ? "1" : "all");
             benchmark::RegisterBenchmark((base + "precise" + th).c_str(), BM_render, spheres,
-                                         marcher::precise_preset(), threads, &warmed[warm++])
+                                         marcher::precise_preset().march, threads, &warmed[warm++])
                 ->UseRealTime()
                 ->Iterations(kFrames)
                 ->Unit(benchmark::kMillisecond);
             benchmark::RegisterBenchmark((base + "plain" + th).c_str(), BM_render, plain,
-                                         vs.front().mp, threads, &warmed[warm++])
+                                         vs.front().preset.march, threads, &warmed[warm++])
                 ->UseRealTime()
                 ->Iterations(kFrames)
                 ->Unit(benchmark::kMillisecond);
@@ -189,7 +183,7 @@ int main(int argc, char** argv) {
         }
         Target* paper = make_target(path, marcher::paper_preset());
         benchmark::RegisterBenchmark((base + "paper/threads:1").c_str(), BM_render, paper,
-                                     marcher::paper_preset(), 1, &warmed[warm++])
+                                     marcher::paper_preset().march, 1, &warmed[warm++])
             ->UseRealTime()
             ->Iterations(kFrames)
             ->Unit(benchmark::kMillisecond);
@@ -208,10 +202,10 @@ int main(int argc, char** argv) {
         try {
             Target* first = nullptr;
             for (const Variant& v : vs) {
-                Target* t = make_target(file, v.mp);
+                Target* t = make_target(file, v.preset);
                 if (!first) first = t;
                 benchmark::RegisterBenchmark((std::string("scene/") + name + "/" + v.name).c_str(),
-                                             BM_render, t, v.mp, all, &started)
+                                             BM_render, t, v.preset.march, all, &started)
                     ->UseRealTime()
                     ->Iterations(1)
                     ->Unit(benchmark::kMillisecond);

@@ -1,17 +1,17 @@
 #include "experiments/cli/march_options.h"
 
-marcher::MarchParams MarchOptions::params() const {
-    marcher::MarchParams mp =
-        preset == "paper" ? marcher::paper_preset() : marcher::precise_preset();
+marcher::Preset MarchOptions::preset_with_overrides() const {
+    marcher::Preset p = preset == "paper" ? marcher::paper_preset() : marcher::precise_preset();
+    marcher::MarchParams& mp = p.march;
     if (eps) mp.eps = *eps;
     if (min_step) mp.min_step = *min_step;
     if (t_max) mp.t_max = *t_max;
     if (max_steps) mp.max_steps = *max_steps;
     if (normal_h) mp.normal_h = *normal_h;
     if (omega) mp.omega = *omega;
-    if (bounds) mp.bounds = *bounds;
-    if (clip) mp.clip = *clip;
-    return mp;
+    if (bounds) p.compile.bounds = *bounds;
+    if (clip) p.compile.clip = *clip;
+    return p;
 }
 
 void add_march_options(CLI::App* cmd, MarchOptions& m) {

@@ -1,7 +1,8 @@
-// The march options shared by every subcommand that runs the marcher (--preset, --eps, ...).
+// The march options shared by every subcommand that runs the marcher: --preset, the march
+// parameters (--eps, ...) and the compile options (--bounds, --clip).
 #pragma once
 
-#include "marcher/march.h"
+#include "marcher/preset.h"
 
 #include <CLI/CLI.hpp>
 
@@ -15,7 +16,7 @@ struct MarchOptions {
     std::optional<int> max_steps;
 
     // The preset with the given overrides applied.
-    marcher::MarchParams params() const;
+    marcher::Preset preset_with_overrides() const;
 };
 
 void add_march_options(CLI::App* cmd, MarchOptions& m);

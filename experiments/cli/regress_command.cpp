@@ -4,7 +4,9 @@
 #include "experiments/common/run_info.h"
 #include "experiments/common/text_file.h"
 #include "experiments/regress/golden.h"
-#include "experiments/render/backend.h"
+#include "image/image_file.h"
+#include "marcher/preset.h"
+#include "render/backend.h"
 #include "scenes/loader.h"
 
 #include <nlohmann/json.hpp>
@@ -12,7 +14,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -43,26 +44,24 @@ std::vector<fs::path> scene_files(const std::string& dir) {
     return files;
 }
 
-// The scene at the regression size: `width` wide, the height from the scene's aspect.
-scene::Scene load_small(const fs::path& file, const RegressArgs& a) {
-    scene::Scene s;
+scene::Scene load(const fs::path& file) {
     try {
-        s = scene::load_scene(file.string());
+        return scene::load_scene(file.string());
     } catch (const scene::SceneError& e) {
         throw CommandError(e.what());
     }
-    const double aspect = double(s.image.height) / double(s.image.width);
-    s.image.height = std::max(1, int(a.width * aspect + 0.5));
-    s.image.width = a.width;
-    s.image.spp = a.spp;
-    return s;
 }
 
-render::Request request() {
-    render::Request req; // CPU, all threads (bit-identical for any count), precise preset
-    req.march = marcher::precise_preset();
+// The render at the regression size: `width` wide, the height from the scene's aspect, on the
+// CPU with all threads (bit-identical for any count) and the precise preset.
+render::Outcome render_small(const scene::Scene& s, const RegressArgs& a) {
+    render::Request req;
+    req.compile = marcher::precise_preset().compile;
+    req.march = marcher::precise_preset().march;
     req.aovs = true;
-    return req;
+    const double aspect = double(s.image.height) / double(s.image.width);
+    req.image = {a.width, std::max(1, int(a.width * aspect + 0.5)), a.spp, s.image.seed};
+    return render::render_scene(s, req);
 }
 
 nlohmann::json parameters(const RegressArgs& a) {
@@ -70,14 +69,8 @@ nlohmann::json parameters(const RegressArgs& a) {
             {"spp", a.spp},
             {"backend", "cpu"},
             {"preset", "precise"},
-            {"march", run_info::to_json(request().march)}};
-}
-
-std::string utc_now() {
-    const std::time_t now = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%MZ", std::gmtime(&now));
-    return buf;
+            {"march", run_info::to_json(marcher::precise_preset().march)},
+            {"compile", run_info::to_json(marcher::precise_preset().compile)}};
 }
 
 void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::path>& files) {
@@ -85,12 +78,11 @@ void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::p
     nlohmann::json manifest = {{"command", run_info::command_line(inv.argc, inv.argv)},
                                {"build", run_info::build_json()},
                                {"host", run_info::host_description()},
-                               {"date", utc_now()},
+                               {"date", run_info::utc_now()},
                                {"parameters", parameters(a)},
                                {"scenes", nlohmann::json::array()}};
     for (const auto& file : files) {
-        const scene::Scene s = load_small(file, a);
-        const render::Outcome r = render::render_scene(s, request());
+        const render::Outcome r = render_small(load(file), a);
         const std::string name = file.stem().string();
         image::write_image(r.image, (fs::path(a.golden) / (name + ".exr")).string(),
                            {{"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
@@ -98,10 +90,10 @@ void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::p
                             {"marchlab:parameters", parameters(a).dump()}});
         manifest["scenes"].push_back({{"name", name},
                                       {"file", file.filename().string()},
-                                      {"width", s.image.width},
-                                      {"height", s.image.height}});
+                                      {"width", r.image.width},
+                                      {"height", r.image.height}});
         std::printf("regress: %s: golden image written (%dx%d, %d spp, %.2f s)\n", name.c_str(),
-                    s.image.width, s.image.height, s.image.spp, r.seconds);
+                    r.image.width, r.image.height, a.spp, r.seconds);
     }
     text_file::write_atomically((fs::path(a.golden) / "manifest.json").string(),
                                 manifest.dump(2) + "\n");
@@ -174,7 +166,7 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
             throw CommandError(golden_path.string() + ": no golden image for " + file.string() +
                                "; run `marchlab regress --update` after adding a scene");
         const image::AovImage golden = image::read_image(golden_path.string());
-        const render::Outcome r = render::render_scene(load_small(file, a), request());
+        const render::Outcome r = render_small(load(file), a);
         Row row{name, regress::compare(golden, r.image, a.thresholds)};
         if (row.c.failed) {
             failed.push_back(name);

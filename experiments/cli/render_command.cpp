@@ -3,8 +3,8 @@
 #include "experiments/cli/march_options.h"
 #include "experiments/cli/progress.h"
 #include "experiments/common/run_info.h"
-#include "experiments/image/aov_image.h"
-#include "experiments/render/backend.h"
+#include "image/image_file.h"
+#include "render/backend.h"
 #include "scenes/loader.h"
 
 #include <csignal>
@@ -50,15 +50,20 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     } catch (const scene::SceneError& e) {
         throw CommandError(e.what());
     }
-    if (a.width) desc.image.width = *a.width;
-    if (a.height) desc.image.height = *a.height;
-    if (a.spp) desc.image.spp = *a.spp;
-    if (a.seed) desc.image.seed = *a.seed;
+    // The render settings: the scene file's, with the command line's overrides.
+    scene::ImageSettings image = desc.image;
+    if (a.width) image.width = *a.width;
+    if (a.height) image.height = *a.height;
+    if (a.spp) image.spp = *a.spp;
+    if (a.seed) image.seed = *a.seed;
 
     std::atomic<std::int64_t> done{0};
     render::Request req;
+    req.image = image;
     req.backend = render::parse_backend(a.backend);
-    req.march = a.march.params();
+    const marcher::Preset preset = a.march.preset_with_overrides();
+    req.compile = preset.compile;
+    req.march = preset.march;
     req.threads = a.threads;
     req.tool_timeout_s = a.tool_timeout_s;
     req.tile = a.tile;
@@ -73,7 +78,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     std::signal(SIGTERM, on_signal);
     render::Outcome result;
     try {
-        ProgressBar bar(done, std::int64_t(desc.image.width) * desc.image.height, !a.quiet);
+        ProgressBar bar(done, std::int64_t(image.width) * image.height, !a.quiet);
         result = render::render_scene(desc, req);
     } catch (const render::Unsupported& e) {
         throw CommandError(e.what());
@@ -84,14 +89,14 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         throw CommandError("interrupted: no output written", 130);
 
     const int threads = a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency());
-    nlohmann::json params = {
-        {"scene", a.scene},      {"width", desc.image.width}, {"height", desc.image.height},
-        {"spp", desc.image.spp}, {"seed", desc.image.seed},   {"backend", a.backend},
-        {"threads", threads}};
+    nlohmann::json params = {{"scene", a.scene},  {"width", image.width}, {"height", image.height},
+                             {"spp", image.spp},  {"seed", image.seed},   {"backend", a.backend},
+                             {"threads", threads}};
     params["backend_used"] = render::backend_name(result.used);
     if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda) {
         params["preset"] = a.march.preset;
         params["march"] = run_info::to_json(req.march);
+        params["compile"] = run_info::to_json(req.compile);
     }
     const image::Metadata meta = {{"Software", "marchlab " MARCHLAB_VERSION},
                                   {"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
@@ -108,8 +113,8 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     }
     if (a.quiet) return;
     const double mrays = result.seconds > 0.0 ? double(result.rays) / result.seconds * 1e-6 : 0.0;
-    std::printf("%s: %dx%d, %d spp, %.3f s, %.2f Mrays/s", a.scene.c_str(), desc.image.width,
-                desc.image.height, desc.image.spp, result.seconds, mrays);
+    std::printf("%s: %dx%d, %d spp, %.3f s, %.2f Mrays/s", a.scene.c_str(), image.width,
+                image.height, image.spp, result.seconds, mrays);
     if (!result.note.empty()) std::fprintf(stderr, "marchlab: %s\n", result.note.c_str());
     if (result.used == render::Backend::Cpu)
         std::printf(", steps/ray mean %.1f max %d (cpu, %d threads, %s preset)\n",

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -52,13 +51,6 @@ Block parse_block(const std::string& s) {
         b.x > 1024 || b.y > 1024 || b.x * b.y > 1024)
         throw CommandError("--blocks " + s + ": expected WxH with 1 to 1024 threads, e.g. 8x8");
     return b;
-}
-
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return buf;
 }
 
 // The march options as typed on this command line, whatever add_march_options defines (found
@@ -167,7 +159,8 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     } catch (const scene::SceneError& e) {
         throw CommandError(e.what());
     }
-    const marcher::MarchParams mp = a.march.params();
+    const marcher::Preset preset = a.march.preset_with_overrides();
+    const marcher::MarchParams& mp = preset.march;
 
     const speedup::GpuDevice gpu = speedup::probe_gpu();
     const std::string ncu = a.no_ncu ? "" : reference::find_program("ncu");
@@ -180,7 +173,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     rep.host = run_info::host_description();
     rep.threads = threads;
     rep.device = gpu.available ? gpu.description : "none (" + gpu.description + ")";
-    rep.date = utc_now();
+    rep.date = run_info::utc_now();
     rep.spp = a.spp;
     rep.fp32_peak_gflops = gpu.available ? speedup::fp32_peak_gflops(gpu) : 0.0;
     rep.parameters = {{"scene", a.scene},
@@ -191,6 +184,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
                       {"cpu_runs", a.cpu_runs},
                       {"preset", a.march.preset},
                       {"march", run_info::to_json(mp)},
+                      {"compile", run_info::to_json(preset.compile)},
                       {"ncu", ncu.empty() ? nlohmann::json() : nlohmann::json(ncu)},
                       {"ncu_timeout_s", a.ncu_timeout},
                       {"ncu_budget_s", a.ncu_budget},
@@ -211,30 +205,28 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     double ncu_seconds = 0.0; // spent so far, against --ncu-budget
     std::vector<std::string> gpu_failures;
     bool budget_spent = false;
+    std::unique_ptr<marcher::Program> prog; // one compile; each size is a render setting
+    try {
+        prog = marcher::compile(base, preset.compile);
+    } catch (const marcher::CompileError& e) {
+        throw CommandError(e.what());
+    }
+    rep.flops_per_evaluation = speedup::flops_per_evaluation(*prog);
     for (const int size : a.sizes) {
-        scene::Scene s = base;
-        s.image.width = s.image.height = size;
-        s.image.spp = a.spp;
+        const marcher::RenderSettings settings{size, size, a.spp, base.image.seed};
         speedup::SizeResult res;
         res.size = size;
-        std::unique_ptr<marcher::Program> prog;
-        try {
-            prog = marcher::compile(s, {.bounds = mp.bounds, .clip = mp.clip});
-        } catch (const marcher::CompileError& e) {
-            throw CommandError(e.what());
-        }
-        res.work = speedup::count_work(*prog, mp);
+        res.work = speedup::count_work(*prog, mp, settings);
         if (a.cpu_runs > 0) {
             std::int64_t steps = 0;
-            res.serial_s = speedup::time_cpu(*prog, mp, 1, a.cpu_runs, &steps);
-            res.parallel_s = speedup::time_cpu(*prog, mp, 0, a.cpu_runs);
+            res.serial_s = speedup::time_cpu(*prog, mp, settings, 1, a.cpu_runs, &steps);
+            res.parallel_s = speedup::time_cpu(*prog, mp, settings, 0, a.cpu_runs);
             if (res.work.march_evaluations != steps)
                 notes.push_back(std::to_string(size) + "^2: the work count's " +
                                 std::to_string(res.work.march_evaluations) +
                                 " march evaluations differ from the renderer's " +
                                 std::to_string(steps) + " steps");
         }
-        rep.flops_per_evaluation = speedup::flops_per_evaluation(*prog);
         if (!a.quiet)
             std::printf("%dx%d, %d spp: cpu serial %.3f s, parallel %.3f s (%d threads), %.3f "
                         "GFLOP\n",
@@ -245,7 +237,8 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
             row.block_x = blocks[i].x, row.block_y = blocks[i].y;
             // A CUDA error in one configuration costs that row, not the other measurements.
             try {
-                row.kernel_ms = speedup::time_gpu(*prog, mp, row.block_x, row.block_y, a.runs);
+                row.kernel_ms =
+                    speedup::time_gpu(*prog, mp, settings, row.block_x, row.block_y, a.runs);
             } catch (const speedup::GpuError& e) {
                 gpu_failures.push_back(std::to_string(size) + "^2 " + a.blocks[i] + ": " +
                                        e.what());

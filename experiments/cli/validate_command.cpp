@@ -3,9 +3,9 @@
 #include "experiments/cli/march_options.h"
 #include "experiments/common/format.h"
 #include "experiments/common/run_info.h"
-#include "experiments/render/backend.h"
 #include "experiments/validate/figures.h"
 #include "experiments/validate/report.h"
+#include "render/backend.h"
 #include "scenes/loader.h"
 
 #include <algorithm>
@@ -49,12 +49,16 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     } catch (const scene::SceneError& e) {
         throw CommandError(e.what());
     }
-    if (a.width) s.image.width = *a.width;
-    if (a.height) s.image.height = *a.height;
-    s.image.spp = 1; // pixel centres: the same rays in every renderer
+    scene::ImageSettings image = s.image;
+    if (a.width) image.width = *a.width;
+    if (a.height) image.height = *a.height;
+    image.spp = 1; // pixel centres: the same rays in every renderer
 
     render::Request req;
-    req.march = a.march.params();
+    req.image = image;
+    const marcher::Preset preset = a.march.preset_with_overrides();
+    req.compile = preset.compile;
+    req.march = preset.march;
     req.threads = a.threads;
     req.tool_timeout_s = a.tool_timeout_s;
     req.aovs = true;
@@ -75,7 +79,7 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
     validate::SceneResult r;
     r.scene = path;
     r.name = std::filesystem::path(path).stem().string();
-    r.width = s.image.width, r.height = s.image.height;
+    r.width = image.width, r.height = image.height;
     r.mean_steps = out[0].mean_steps;
     const double extent = validate::scene_extent(s);
     for (size_t i = 0; i < out.size(); ++i) {
@@ -126,7 +130,8 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
     run.renderers = {"marcher"};
     for (const auto& r : a.ordered_references()) run.renderers.push_back(r);
     run.parameters = {{"preset", a.march.preset},
-                      {"march", run_info::to_json(a.march.params())},
+                      {"march", run_info::to_json(a.march.preset_with_overrides().march)},
+                      {"compile", run_info::to_json(a.march.preset_with_overrides().compile)},
                       {"spp", 1},
                       {"threads", a.threads},
                       {"references", a.ordered_references()},

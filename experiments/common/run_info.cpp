@@ -2,6 +2,7 @@
 
 #include "experiments/common/build_info.h"
 
+#include <ctime>
 #include <fstream>
 #include <thread>
 #include <unistd.h>
@@ -33,6 +34,13 @@ std::string host_description() {
            std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
 }
 
+std::string utc_now() {
+    const std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
 nlohmann::json build_json() {
     return {{"commit", build_info::commit},
             {"compiler", build_info::compiler},
@@ -43,8 +51,15 @@ nlohmann::json build_json() {
 nlohmann::json to_json(const marcher::MarchParams& mp) {
     return {{"eps", mp.eps},           {"min_step", mp.min_step},
             {"t_max", mp.t_max},       {"max_steps", mp.max_steps},
-            {"normal_h", mp.normal_h}, {"omega", mp.omega},
-            {"bounds", mp.bounds},     {"clip", mp.clip}};
+            {"normal_h", mp.normal_h}, {"omega", mp.omega}};
+}
+
+nlohmann::json to_json(const marcher::CompileOptions& co) {
+    return {{"bounds", co.bounds}, {"clip", co.clip}};
+}
+
+nlohmann::json to_json(const marcher::Preset& p) {
+    return {{"compile", to_json(p.compile)}, {"march", to_json(p.march)}};
 }
 
 } // namespace run_info

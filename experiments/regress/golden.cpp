@@ -1,5 +1,7 @@
 #include "experiments/regress/golden.h"
 
+#include "image/image_file.h"
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 

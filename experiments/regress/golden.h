@@ -8,7 +8,7 @@
 // percentage. OpenImageIO's ImageBufAlgo computes both (compare, absdiff, div).
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
 
 #include <string>
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "experiments/speedup/timings.h"
+#include "marcher/frame.h"
 #include "marcher/march.h"
 #include "marcher/program.h"
 
@@ -23,15 +24,16 @@ public:
 
 // Seconds of `runs` CPU renders with `threads` threads (0: all); `steps`, if given, receives
 // the renderer's SDF evaluation count (RenderStats::steps) of the last run.
-Timings time_cpu(const marcher::Program& prog, const marcher::MarchParams& mp, int threads,
-                 int runs, std::int64_t* steps = nullptr);
+Timings time_cpu(const marcher::Program& prog, const marcher::MarchParams& mp,
+                 const marcher::RenderSettings& settings, int threads, int runs,
+                 std::int64_t* steps = nullptr);
 
 // Untimed renders of each GPU configuration before its timed ones: at least one, and as many
 // as fill this time, so module loading and the clock ramp-up stay out of the numbers.
 inline constexpr std::chrono::milliseconds kGpuWarmup{250};
 
 // Milliseconds of the render kernel over `runs` renders after the warm-up. Throws GpuError.
-Timings time_gpu(const marcher::Program& prog, const marcher::MarchParams& mp, int block_x,
-                 int block_y, int runs);
+Timings time_gpu(const marcher::Program& prog, const marcher::MarchParams& mp,
+                 const marcher::RenderSettings& settings, int block_x, int block_y, int runs);
 
 } // namespace speedup

@@ -112,14 +112,16 @@ std::int64_t flops_per_evaluation(const marcher::Program& prog) {
     return sum;
 }
 
-Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp) {
-    const int width = prog.camera.width, height = prog.camera.height;
+Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
+                const marcher::RenderSettings& settings) {
+    const marcher::Frame frame = marcher::make_frame(prog, settings);
+    const int width = settings.width, height = settings.height;
     auto rows = [&](const tbb::blocked_range<int>& r, Work w) {
         for (int y = r.begin(); y < r.end(); ++y)
             for (int x = 0; x < width; ++x)
-                for (int s = 0; s < prog.spp; ++s) {
+                for (int s = 0; s < frame.spp; ++s) {
                     const marcher::Hit h =
-                        marcher::march(prog, mp, marcher::pixel_ray(prog, x, y, s));
+                        marcher::march(prog, mp, marcher::pixel_ray(frame, x, y, s));
                     w.rays += 1;
                     w.march_evaluations += h.steps;
                     w.hits += h.hit ? 1 : 0;

@@ -13,6 +13,7 @@
 // lower bound on the arithmetic actually done.
 #pragma once
 
+#include "marcher/frame.h"
 #include "marcher/march.h"
 #include "marcher/program.h"
 
@@ -40,6 +41,7 @@ struct Work {
 
 // Marches every colour ray of the Program's image (its camera and spp) with marcher::march, in
 // parallel, counting evaluations and hits. Cloud materials' texture samples are not counted.
-Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp);
+Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
+                const marcher::RenderSettings& settings);
 
 } // namespace speedup

@@ -4,7 +4,7 @@
 // error its tessellation explains.
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
 #include "scenes/scene_desc.h"
 
 #include <nlohmann/json.hpp>

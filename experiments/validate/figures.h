@@ -3,7 +3,7 @@
 // OpenImageIO (its colour maps and text rendering; labels use Debian's DejaVu Sans).
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/image_file.h"
 
 #include <OpenImageIO/imagebuf.h>
 

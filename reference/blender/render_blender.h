@@ -17,7 +17,7 @@
 // the background), as in the POV-Ray reference.
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
 #include "reference/blender/blender_runner.h"
 #include "reference/blender/scene_export.h"
 #include "scenes/scene_desc.h"

@@ -3,7 +3,7 @@
 // pixel-centre ray, 1e10 on a miss; normal; mask; id of the top-level surface; steps 0).
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
 #include "reference/embree/tracer.h"
 
 namespace reference {

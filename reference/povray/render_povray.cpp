@@ -1,5 +1,6 @@
 #include "reference/povray/render_povray.h"
 
+#include "image/image_file.h"
 #include "reference/common/view.h"
 #include "reference/common/work_dir.h"
 

@@ -11,7 +11,7 @@
 // sample per pixel such a pixel's colour is the background, as in the other renderers.
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
 #include "reference/povray/povray_runner.h"
 #include "reference/povray/sdl_writer.h"
 #include "scenes/scene_desc.h"

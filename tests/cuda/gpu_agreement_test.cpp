@@ -4,17 +4,19 @@
 // Exits 77 (CTest's skip code here) with the reason when no GPU is usable.
 #include "cuda/render_cuda.h"
 #include "marcher/compile.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
 #include "tests/support/gpu.h"
 #include "tests/support/render_agreement.h"
+#include "tests/support/test_paths.h"
 
 #include <cstdio>
 #include <string>
 
 namespace {
 
-marcher::FrameView view(test::RenderPlanes& p) {
+image::View view(test::RenderPlanes& p) {
     return {p.width,         p.height,      p.rgb.data(),   p.z.data(),
             p.normal.data(), p.mask.data(), p.steps.data(), p.id.data()};
 }
@@ -24,9 +26,9 @@ bool agree(const std::string& path) {
     s.image.width = 160, s.image.height = 120, s.image.spp = 2;
     const auto prog = marcher::compile(s);
     test::RenderPlanes cpu(s.image.width, s.image.height), gpu(s.image.width, s.image.height);
-    const marcher::MarchParams mp = marcher::precise_preset();
-    marcher::render_cpu(*prog, mp, view(cpu));
-    cuda_backend::render_cuda(*prog, mp, view(gpu));
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    marcher::render_cpu(*prog, mp, s.image, view(cpu));
+    cuda_backend::render_cuda(*prog, mp, s.image, view(gpu));
     const test::Agreement r = test::compare_renders(cpu, gpu);
     std::printf("%s: %s: %s\n", path.c_str(), r.summary().c_str(), r.ok ? "agree" : "DISAGREE");
     return r.ok;
@@ -39,6 +41,6 @@ int main() {
     bool ok = true;
     for (const char* name :
          {"spheres", "primitives", "csg", "smooth", "boxes", "teaser", "clouds", "displacement"})
-        ok &= agree(std::string(MARCHLAB_SOURCE_DIR) + "/scenes/" + name + ".json");
+        ok &= agree(std::string(test::kSourceDir) + "/scenes/" + name + ".json");
     return ok ? 0 : 1;
 }

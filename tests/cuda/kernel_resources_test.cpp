@@ -4,8 +4,10 @@
 // the reason when no GPU is usable.
 #include "cuda/render_cuda.h"
 #include "marcher/compile.h"
+#include "marcher/preset.h"
 #include "scenes/loader.h"
 #include "tests/support/gpu.h"
+#include "tests/support/test_paths.h"
 
 #include <cstdio>
 #include <string>
@@ -22,14 +24,14 @@ void expect(bool ok, const std::string& what) {
 
 // The message of the CudaError a render with this block throws, or "" if it renders.
 std::string render_error(cuda_backend::Block block) {
-    scene::Scene s = scene::load_scene(std::string(MARCHLAB_SOURCE_DIR) + "/scenes/spheres.json");
+    scene::Scene s = scene::load_scene(std::string(test::kSourceDir) + "/scenes/spheres.json");
     s.image.width = 64, s.image.height = 48, s.image.spp = 1;
     const auto prog = marcher::compile(s);
     std::vector<float> rgb(3 * 64 * 48);
-    marcher::FrameView v;
+    image::View v;
     v.width = 64, v.height = 48, v.rgb = rgb.data();
     try {
-        cuda_backend::render_cuda(*prog, marcher::precise_preset(), v, block);
+        cuda_backend::render_cuda(*prog, marcher::precise_preset().march, s.image, v, block);
     } catch (const cuda_backend::CudaError& e) {
         return e.what();
     }

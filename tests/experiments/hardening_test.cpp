@@ -1,14 +1,16 @@
 // Limits and faults (issue: nothing a user feeds marchlab may crash it, hang it, or cost them
 // a file): memory estimates before a render, extreme but valid scenes give finite images,
 // signals and unwritable paths leave every file as it was.
-#include "experiments/image/aov_image.h"
-#include "experiments/render/backend.h"
-#include "experiments/render/resources.h"
+#include "image/image_file.h"
+#include "marcher/preset.h"
+#include "render/backend.h"
+#include "render/resources.h"
 #include "scenes/loader.h"
 #include "tests/support/external_program.h"
 #include "tests/support/run_command.h"
 #include "tests/support/scene_text.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -20,7 +22,7 @@
 namespace {
 
 std::string marchlab() {
-    return MARCHLAB_BINARY;
+    return test::kMarchlabBinary;
 }
 
 std::string read_file(const std::string& path) {
@@ -92,8 +94,9 @@ TEST_CASE("extreme but valid scenes render finite images", "[limits]") {
         const scene::Scene s = scene::parse_scene(test::scene_json(surfaces, 24, 16, 2), "t.json");
         for (const char* preset : {"precise", "paper"}) {
             render::Request req;
-            req.march = std::string(preset) == "paper" ? marcher::paper_preset()
-                                                       : marcher::precise_preset();
+            const marcher::Preset p = std::string(preset) == "paper" ? marcher::paper_preset()
+                                                                     : marcher::precise_preset();
+            req.compile = p.compile, req.march = p.march;
             req.march.max_steps = std::min(req.march.max_steps, 20000);
             req.aovs = true;
             const render::Outcome o = render::render_scene(s, req);

@@ -3,6 +3,7 @@
 #include "experiments/regress/golden.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -65,7 +66,7 @@ TEST_CASE("regress catches a sphere one percent larger and nothing else", "[regr
     namespace fs = std::filesystem;
     test::TempDir tmp;
     const fs::path scenes = tmp.path() / "scenes";
-    fs::copy(fs::path(MARCHLAB_SOURCE_DIR) / "scenes", scenes, fs::copy_options::recursive);
+    fs::copy(fs::path(test::kSourceDir) / "scenes", scenes, fs::copy_options::recursive);
     // The Mandelbulb's estimator is chaotic: another compiler (the sanitizer build's) turns
     // rounding into whole pixels there. regress_golden_images covers it in the Release build.
     for (const auto& e : fs::directory_iterator(scenes))
@@ -83,8 +84,8 @@ TEST_CASE("regress catches a sphere one percent larger and nothing else", "[regr
     std::ofstream(scenes / "spheres.json") << s;
 
     const std::string out = tmp.file("out");
-    const auto r = test::run_command(std::string(MARCHLAB_BINARY) + " regress --golden " +
-                                     MARCHLAB_SOURCE_DIR "/results/golden --scenes " +
+    const auto r = test::run_command(std::string(test::kMarchlabBinary) + " regress --golden " +
+                                     test::kSourceDir + "/results/golden --scenes " +
                                      scenes.string() + " --out " + out);
     CAPTURE(r.output);
     CHECK(r.status != 0);
@@ -104,9 +105,9 @@ TEST_CASE("regress catches a sphere one percent larger and nothing else", "[regr
 
 TEST_CASE("regress refuses golden images made with other parameters", "[regress][cli]") {
     test::TempDir tmp;
-    const auto r = test::run_command(std::string(MARCHLAB_BINARY) + " regress --golden " +
-                                     MARCHLAB_SOURCE_DIR "/results/golden --scenes " +
-                                     MARCHLAB_SOURCE_DIR "/scenes --spp 2 --out " + tmp.file("o"));
+    const auto r = test::run_command(std::string(test::kMarchlabBinary) + " regress --golden " +
+                                     test::kSourceDir + "/results/golden --scenes " +
+                                     test::kSourceDir + "/scenes --spp 2 --out " + tmp.file("o"));
     CHECK(r.status != 0);
     CHECK(r.output.find("golden images were made with") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(tmp.file("o")));

@@ -1,9 +1,10 @@
 // experiments/cli/render_command.cpp: the `marchlab render` command end to end.
-#include "experiments/image/aov_image.h"
-#include "experiments/render/backend.h"
+#include "image/image_file.h"
+#include "render/backend.h"
 #include "tests/support/external_program.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
@@ -11,8 +12,8 @@
 #include <filesystem>
 
 namespace {
-const std::string kBin = MARCHLAB_BINARY;
-const std::string kScene = std::string(MARCHLAB_SOURCE_DIR) + "/scenes/spheres.json";
+const std::string kBin = test::kMarchlabBinary;
+const std::string kScene = std::string(test::kSourceDir) + "/scenes/spheres.json";
 } // namespace
 
 TEST_CASE("render writes PNG and EXR with provenance and prints one summary line", "[cli]") {

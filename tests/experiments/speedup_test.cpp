@@ -1,16 +1,18 @@
 // experiments/speedup: the FP32 work count against hand counts and the renderer's own step
 // statistic, the ncu CSV reader, the FP32 peak, and `marchlab speedup` end to end (CPU rows
 // and the "GPU rows missing" note without a GPU; bad arguments refused with nothing written).
-#include "experiments/render/backend.h"
 #include "experiments/speedup/gpu_device.h"
 #include "experiments/speedup/ncu_profile.h"
 #include "experiments/speedup/speedup_table.h"
 #include "experiments/speedup/timings.h"
 #include "experiments/speedup/work_count.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
+#include "render/backend.h"
 #include "tests/support/run_command.h"
 #include "tests/support/scene_text.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -24,8 +26,8 @@
 
 namespace {
 
-const std::string kBin = MARCHLAB_BINARY;
-const std::string kScene = std::string(MARCHLAB_SOURCE_DIR) + "/scenes/spheres.json";
+const std::string kBin = test::kMarchlabBinary;
+const std::string kScene = std::string(test::kSourceDir) + "/scenes/spheres.json";
 
 std::string read(const std::string& path) {
     std::ifstream f(path);
@@ -75,13 +77,13 @@ TEST_CASE("the work count's march evaluations equal the CPU renderer's steps", "
     scene::Scene s = scene::load_scene(kScene);
     s.image.width = 40, s.image.height = 30, s.image.spp = 2;
     const auto prog = marcher::compile(s);
-    const marcher::MarchParams mp = marcher::precise_preset();
+    const marcher::MarchParams mp = marcher::precise_preset().march;
     std::vector<float> rgb(3 * 40 * 30);
-    marcher::FrameView v;
+    image::View v;
     v.width = 40, v.height = 30, v.rgb = rgb.data();
-    const marcher::RenderStats st = marcher::render_cpu(*prog, mp, v);
+    const marcher::RenderStats st = marcher::render_cpu(*prog, mp, s.image, v);
 
-    const speedup::Work w = speedup::count_work(*prog, mp);
+    const speedup::Work w = speedup::count_work(*prog, mp, s.image);
     CAPTURE(w.march_evaluations, st.steps, w.hits);
     CHECK(w.rays == st.rays);
     CHECK(w.march_evaluations == st.steps);
@@ -121,14 +123,14 @@ TEST_CASE("ncu's CSV details page gives the three metrics", "[speedup]") {
         "\"ID\",\"Process ID\",\"Process Name\",\"Host Name\",\"Kernel Name\",\"Context\","
         "\"Stream\",\"Block Size\",\"Grid Size\",\"Device\",\"CC\",\"Section Name\",\"Metric "
         "Name\",\"Metric Unit\",\"Metric Value\"\n"
-        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(Frame, MarchParams, View, "
         "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
         "profiler metrics\",\"sm__maximum_warps_per_active_cycle_pct\",\"%\",\"87.50\"\n"
-        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(Frame, MarchParams, View, "
         "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
         "profiler metrics\",\"sm__warps_active.avg.pct_of_peak_sustained_active\",\"%\","
         "\"83.42\"\n"
-        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(MarchParams, FrameView, "
+        "\"0\",\"123\",\"marchlab\",\"127.0.0.1\",\"render_kernel(Frame, MarchParams, View, "
         "bool)\",\"1\",\"7\",\"(8, 8, 1)\",\"(128, 128, 1)\",\"0\",\"9.0\",\"Command line "
         "profiler metrics\",\"smsp__sass_average_branch_targets_threads_uniform.pct\",\"%\","
         "\"99.27\"\n";

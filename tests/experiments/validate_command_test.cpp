@@ -6,6 +6,7 @@
 // empty --references is refused before anything is rendered or written.
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -20,8 +21,8 @@ namespace {
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-const std::string kBin = MARCHLAB_BINARY;
-const std::string kScene = std::string(MARCHLAB_SOURCE_DIR) + "/scenes/spheres.json";
+const std::string kBin = test::kMarchlabBinary;
+const std::string kScene = std::string(test::kSourceDir) + "/scenes/spheres.json";
 
 std::string read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

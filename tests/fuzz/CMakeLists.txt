@@ -23,4 +23,6 @@ add_test(NAME scene_fuzzer_bounded_run
                  -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz-crash-
                  -print_final_stats=1
                  ${work} ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/tests/data/bad_scenes)
-set_tests_properties(scene_fuzzer_bounded_run PROPERTIES DEPENDS scene_fuzzer_corpus_dir TIMEOUT 300)
+# Started first (COST): its minute then runs beside the rest of the suite.
+set_tests_properties(scene_fuzzer_bounded_run PROPERTIES DEPENDS scene_fuzzer_corpus_dir TIMEOUT 300
+                     COST 100)

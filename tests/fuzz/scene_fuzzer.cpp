@@ -3,6 +3,7 @@
 // sanitizer report, another exception, a hang past libFuzzer's -timeout) is a bug. Built by
 // the sanitizer build (tests/run.sh) with clang; see tests/fuzz/README.md.
 #include "marcher/compile.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
 
@@ -28,17 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     // A 4x3 render at 1 spp with a short march: exercises evaluation, clipping, bounds,
     // normals and shading at bounded cost, and must give finite colours.
-    prog->spp = 1;
-    prog->camera = marcher::make_camera(s.camera.lookfrom, s.camera.lookat, s.camera.vup,
-                                        s.camera.vfov_deg, 4, 3);
-    marcher::MarchParams mp = marcher::precise_preset();
+    marcher::MarchParams mp = marcher::precise_preset().march;
     mp.max_steps = 64;
     std::vector<float> rgb(4 * 3 * 3);
-    marcher::FrameView view;
+    image::View view;
     view.width = 4, view.height = 3, view.rgb = rgb.data();
     marcher::CpuOptions opt;
     opt.threads = 1;
-    marcher::render_cpu(*prog, mp, view, opt);
+    marcher::render_cpu(*prog, mp, {4, 3, 1, s.image.seed}, view, opt);
     for (float v : rgb)
         if (!std::isfinite(v)) std::abort(); // a NaN or Inf colour: a bug to report
     return 0;

@@ -3,6 +3,7 @@
 #include "marcher/bounds.h"
 #include "marcher/march.h"
 #include "marcher/node_transform.h"
+#include "marcher/preset.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
 
@@ -15,11 +16,13 @@
 
 namespace {
 
+// Plain sphere tracing: no relaxation, and a program compiled with neither bounds nor clipping.
 marcher::MarchParams plain() {
-    marcher::MarchParams mp = marcher::precise_preset();
-    mp.omega = 1.0f, mp.bounds = false, mp.clip = false;
+    marcher::MarchParams mp = marcher::precise_preset().march;
+    mp.omega = 1.0f;
     return mp;
 }
+constexpr marcher::CompileOptions kPlain{.bounds = false, .clip = false};
 
 // n random spheres of radius 0.02 to 0.3 in the box [-2, 2]^2 x [-6, -2], some in CSG groups.
 std::string random_spheres(int n, unsigned seed) {
@@ -214,7 +217,7 @@ TEST_CASE("bounding spheres skip work but not distance", "[bounds]") {
     const std::string surfaces = random_spheres(40, 7);
     const scene::Scene desc = scene::parse_scene(test::scene_json(surfaces), "t.json");
     const auto with = marcher::compile(desc);
-    const auto without = marcher::compile(desc, {.bounds = false, .clip = false});
+    const auto without = marcher::compile(desc, kPlain);
     std::vector<int> bounds;
     for (int i = 0; i < with->count; ++i)
         if (with->code[i].op == marcher::Op::Bound) bounds.push_back(i);
@@ -326,6 +329,7 @@ TEST_CASE("relaxed, clipped, bounded marching finds what plain sphere tracing fi
     const std::vector<SphereDesc> spheres = scene_spheres(desc);
     REQUIRE(spheres.size() == 60 + 2 * 12);
     const auto prog = marcher::compile(desc);
+    const auto plain_prog = marcher::compile(desc, kPlain);
     const double nu = 2e-6;
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(-0.8f, 0.8f);
@@ -364,12 +368,12 @@ TEST_CASE("relaxed, clipped, bounded marching finds what plain sphere tracing fi
         worst_behind = std::max(worst_behind, -front);
     };
     for (const float omega : {1.2f, 1.6f, 1.9f}) {
-        marcher::MarchParams fast = marcher::precise_preset();
+        marcher::MarchParams fast = marcher::precise_preset().march;
         fast.omega = omega;
         for (int i = 0; i < 4000; ++i) {
             const marcher::Ray ray{glm::vec3(0.0f),
                                    glm::normalize(glm::vec3(u(rng), u(rng), -1.0f))};
-            const marcher::Hit a = marcher::march(*prog, plain(), ray);
+            const marcher::Hit a = marcher::march(*plain_prog, plain(), ray);
             const marcher::Hit b = marcher::march(*prog, fast, ray);
             CAPTURE(omega, i, a.hit, b.hit, a.t, b.t, a.leaf, b.leaf);
             REQUIRE(a.hit == b.hit);
@@ -381,7 +385,10 @@ TEST_CASE("relaxed, clipped, bounded marching finds what plain sphere tracing fi
                 continue;
             }
             ++hits;
-            REQUIRE(a.leaf == b.leaf);
+            // the same sphere (leaf indices differ: the bounded program has Bound instructions)
+            const marcher::Instr &la = plain_prog->code[a.leaf], &lb = prog->code[b.leaf];
+            REQUIRE(la.param == lb.param);
+            REQUIRE(la.xf.origin == lb.xf.origin);
             check_depth(ray, a.t, plain().eps);
             check_depth(ray, b.t, fast.eps);
             plain_steps += a.steps, fast_steps += b.steps;
@@ -399,7 +406,7 @@ TEST_CASE("a relaxed step that overshoots a thin wall falls back and hits it", "
     const auto prog = test::compile_surfaces(R"([
       {"type": "box", "half_extents": [2, 2, 0.005], "transform": {"translate": [0, 0, -3]}, "material": "white"},
       {"type": "sphere", "radius": 0.5, "transform": {"translate": [0.6, 0, -1.5]}, "material": "white"}])");
-    marcher::MarchParams mp = marcher::precise_preset();
+    marcher::MarchParams mp = marcher::precise_preset().march;
     mp.omega = 1.9f;
     for (const float x : {0.0f, 0.02f, -0.3f}) {
         const marcher::Ray ray{glm::vec3(x, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, -1.0f)};

@@ -12,6 +12,7 @@
 #include "marcher/compile.h"
 #include "marcher/eval.h"
 #include "marcher/march.h"
+#include "marcher/preset.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
 
@@ -385,7 +386,7 @@ TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]
         // the rays that reach the last sphere are marched (whole): it is hit where it stands
         const auto prog = marcher::compile(s);
         CHECK(prog->regions.count == 0);
-        marcher::MarchParams mp = marcher::precise_preset();
+        marcher::MarchParams mp = marcher::precise_preset().march;
         const marcher::Hit h =
             marcher::march(*prog, mp, marcher::Ray{glm::vec3(3.4f, 0, 0), glm::vec3(0, 0, -1)});
         REQUIRE(h.hit);

@@ -18,7 +18,8 @@ double angle_deg(glm::vec3 a, glm::vec3 b) {
 
 TEST_CASE("the centre of the image looks along the view direction", "[camera]") {
     const glm::vec3 from(1, 2, 3), at(-2, 0.5f, -4);
-    const auto cam = marcher::make_camera(from, at, glm::vec3(0, 1, 0), 60.0f, 640, 480);
+    const auto cam = marcher::make_camera(
+        marcher::make_camera_pose(from, at, glm::vec3(0, 1, 0), 60.0f), 640, 480);
     const marcher::Ray r = cam.ray(320.0f, 240.0f);
     CHECK(r.origin == from);
     CHECK_THAT(angle_deg(r.dir, at - from), WithinAbs(0.0, 1e-3));
@@ -28,7 +29,8 @@ TEST_CASE("the centre of the image looks along the view direction", "[camera]") 
 TEST_CASE("edge rays span the vertical fov and the aspect ratio", "[camera]") {
     const float vfov = 50.0f;
     const int w = 800, h = 400;
-    const auto cam = marcher::make_camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, vfov, w, h);
+    const auto cam = marcher::make_camera(
+        marcher::make_camera_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, vfov), w, h);
     const glm::vec3 view(0, 0, -1);
     // Top edge centre: half the vertical fov, upward.
     const marcher::Ray top = cam.ray(w / 2.0f, 0.0f);
@@ -45,7 +47,8 @@ TEST_CASE("edge rays span the vertical fov and the aspect ratio", "[camera]") {
 
 TEST_CASE("vup tilts the image", "[camera]") {
     // Up = +x: the top edge of the image looks toward +x.
-    const auto cam = marcher::make_camera({0, 0, 0}, {0, 0, -1}, {1, 0, 0}, 90.0f, 100, 100);
+    const auto cam = marcher::make_camera(
+        marcher::make_camera_pose({0, 0, 0}, {0, 0, -1}, {1, 0, 0}, 90.0f), 100, 100);
     const marcher::Ray top = cam.ray(50.0f, 0.0f);
     CHECK_THAT(double(top.dir.x), WithinAbs(std::sqrt(0.5), 1e-5));
     CHECK_THAT(double(top.dir.y), WithinAbs(0.0, 1e-6));
@@ -53,24 +56,25 @@ TEST_CASE("vup tilts the image", "[camera]") {
 
 TEST_CASE("one sample per pixel is the pixel centre; more are jittered inside it",
           "[camera][sampling]") {
-    auto prog = test::compile_surfaces("[]", 16, 8, 1);
-    const glm::vec2 c = marcher::sample_position(3, 5, 0, *prog);
+    const auto prog = test::compile_surfaces("[]");
+    marcher::Frame f = marcher::make_frame(*prog, {16, 8, 1});
+    const glm::vec2 c = marcher::sample_position(3, 5, 0, f);
     CHECK(c == glm::vec2(3.5f, 5.5f));
 
-    prog->spp = 16;
+    f.spp = 16;
     glm::vec2 mean(0.0f);
     for (int s = 0; s < 16; ++s) {
-        const glm::vec2 p = marcher::sample_position(3, 5, s, *prog);
+        const glm::vec2 p = marcher::sample_position(3, 5, s, f);
         CHECK(p.x >= 3.0f);
         CHECK(p.x < 4.0f);
         CHECK(p.y >= 5.0f);
         CHECK(p.y < 6.0f);
-        CHECK(p == marcher::sample_position(3, 5, s, *prog)); // counter-based: repeatable
+        CHECK(p == marcher::sample_position(3, 5, s, f)); // counter-based: repeatable
         mean += p / 16.0f;
     }
     CHECK_THAT(mean.x, WithinAbs(3.5, 0.2));
     CHECK_THAT(mean.y, WithinAbs(5.5, 0.2));
-    const glm::vec2 a = marcher::sample_position(3, 5, 1, *prog);
-    prog->seed = 99;
-    CHECK(a != marcher::sample_position(3, 5, 1, *prog));
+    const glm::vec2 a = marcher::sample_position(3, 5, 1, f);
+    f.seed = 99;
+    CHECK(a != marcher::sample_position(3, 5, 1, f));
 }

@@ -1,5 +1,6 @@
 // marcher/cloud.h: cloud materials through the renderer.
 #include "marcher/cloud.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "tests/support/scene_text.h"
 
@@ -29,11 +30,11 @@ TEST_CASE("a depth-marched cloud never exceeds its step limit", "[cloud]") {
     const auto prog = test::compile_text(cloud_scene(
         R"({"type": "perlin_cloud_3d", "color": [1, 1, 1], "depth": 1.0, "steps": 20, "cutoff": 0.4})"));
     std::vector<float> rgb(3 * 1600), steps(1600), mask(1600);
-    marcher::FrameView v{40, 40, rgb.data()};
+    image::View v{40, 40, rgb.data()};
     v.steps = steps.data(), v.mask = mask.data();
-    marcher::MarchParams mp = marcher::precise_preset();
+    marcher::MarchParams mp = marcher::precise_preset().march;
     mp.max_steps = 200;
-    marcher::render_cpu(*prog, mp, v);
+    marcher::render_cpu(*prog, mp, {40, 40}, v);
     int hits = 0;
     for (size_t i = 0; i < steps.size(); ++i) {
         CAPTURE(i, steps[i]);
@@ -55,9 +56,9 @@ TEST_CASE("clouds blend their colour over the background by T in [0, 1]", "[clou
     for (const char* m : materials) {
         const auto prog = test::compile_text(cloud_scene(m));
         std::vector<float> rgb(3 * 1600), mask(1600);
-        marcher::FrameView v{40, 40, rgb.data()};
+        image::View v{40, 40, rgb.data()};
         v.mask = mask.data();
-        marcher::render_cpu(*prog, marcher::precise_preset(), v);
+        marcher::render_cpu(*prog, marcher::precise_preset().march, {40, 40}, v);
         float lo = 1.0f, hi = 0.0f;
         int hits = 0;
         for (size_t i = 0; i < mask.size(); ++i) {

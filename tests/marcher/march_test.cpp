@@ -1,6 +1,7 @@
 // marcher/march.h: sphere tracing against analytic ray-sphere intersections.
 #include "marcher/eval_batch.h"
 #include "marcher/march.h"
+#include "marcher/preset.h"
 #include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
@@ -32,7 +33,7 @@ TEST_CASE("march hits a sphere at the analytic depth within eps / |cos theta|", 
     const glm::dvec3 c(0.2, -0.1, -2.0);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-0.3, 0.3);
-    const marcher::MarchParams mp = marcher::precise_preset();
+    const marcher::MarchParams mp = marcher::precise_preset().march;
     int hits = 0;
     for (int i = 0; i < 2000; ++i) {
         const glm::dvec3 d = glm::normalize(glm::dvec3(u(rng), u(rng), -1.0));
@@ -59,7 +60,7 @@ TEST_CASE("march hits a sphere at the analytic depth within eps / |cos theta|", 
 
 TEST_CASE("paper preset overshoots into the surface by at most the minimum step", "[march]") {
     const auto prog = test::compile_surfaces(kSphere);
-    const marcher::MarchParams mp = marcher::paper_preset();
+    const marcher::MarchParams mp = marcher::paper_preset().march;
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-0.15, 0.15);
     for (int i = 0; i < 500; ++i) {
@@ -76,14 +77,16 @@ TEST_CASE("paper preset overshoots into the surface by at most the minimum step"
 
 TEST_CASE("march misses rays that leave the scene and stops at max_steps", "[march]") {
     const auto prog = test::compile_surfaces(kSphere);
-    marcher::MarchParams mp = marcher::precise_preset();
+    marcher::MarchParams mp = marcher::precise_preset().march;
     const marcher::Ray away{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f)};
     const marcher::Hit clipped = marcher::march(*prog, mp, away);
     CHECK_FALSE(clipped.hit);
     CHECK(clipped.steps == 0); // the ray never meets the sphere's bounding region
 
-    mp.clip = false;
-    const marcher::Hit miss = marcher::march(*prog, mp, away);
+    const auto unclipped = marcher::compile(scene::parse_scene(test::scene_json(kSphere), "t.json"),
+                                            {.bounds = true, .clip = false});
+    CHECK_FALSE(unclipped->options.clip);
+    const marcher::Hit miss = marcher::march(*unclipped, mp, away);
     CHECK_FALSE(miss.hit);
     CHECK(miss.t >= mp.t_max);
 

@@ -1,5 +1,7 @@
 // marcher/render_cpu.h: thread-count determinism, agreement with the one-pixel path the CUDA
 // kernel uses, AOVs and shading against hand-computed values.
+#include "marcher/pixel.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "tests/support/scene_text.h"
 
@@ -19,7 +21,7 @@ struct Planes {
     Planes(int w_, int h_)
         : w(w_), h(h_), rgb(3 * w * h), z(w * h), normal(3 * w * h), mask(w * h), steps(w * h),
           id(w * h) {}
-    marcher::FrameView view() {
+    image::View view() {
         return {w, h, rgb.data(), z.data(), normal.data(), mask.data(), steps.data(), id.data()};
     }
     size_t at(int x, int y) const { return size_t(y) * w + x; }
@@ -87,8 +89,10 @@ TEST_CASE("1 and 2 threads give bit-identical images and AOVs", "[render]") {
     marcher::CpuOptions one, two;
     one.threads = 1, two.threads = 2;
     one.tile = 7, two.tile = 16; // tiling must not matter either
-    const auto sa = marcher::render_cpu(*prog, marcher::precise_preset(), a.view(), one);
-    const auto sb = marcher::render_cpu(*prog, marcher::precise_preset(), b.view(), two);
+    const auto sa =
+        marcher::render_cpu(*prog, marcher::precise_preset().march, {48, 40, 4}, a.view(), one);
+    const auto sb =
+        marcher::render_cpu(*prog, marcher::precise_preset().march, {48, 40, 4}, b.view(), two);
     CHECK(a.rgb == b.rgb);
     CHECK(a.z == b.z);
     CHECK(a.normal == b.normal);
@@ -104,11 +108,13 @@ TEST_CASE("the batched renderer equals render_pixel, the GPU kernel's path, bit 
           "[render]") {
     const auto prog = test::compile_surfaces(kMixed, 24, 20, 3);
     Planes img(24, 20);
-    const marcher::MarchParams mp = marcher::precise_preset();
-    marcher::render_cpu(*prog, mp, img.view());
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    const marcher::RenderSettings settings{24, 20, 3};
+    marcher::render_cpu(*prog, mp, settings, img.view());
+    const marcher::Frame frame = marcher::make_frame(*prog, settings);
     for (int y = 0; y < img.h; ++y) {
         for (int x = 0; x < img.w; ++x) {
-            const marcher::PixelResult px = marcher::render_pixel(*prog, mp, x, y, true);
+            const marcher::PixelResult px = marcher::render_pixel(*prog, frame, mp, x, y, true);
             const size_t i = img.at(x, y);
             CAPTURE(x, y);
             REQUIRE(img.rgb[3 * i] == px.color.x);
@@ -127,7 +133,7 @@ TEST_CASE("AOVs of the pixel-centre ray match the analytic sphere", "[render][ao
             {"type": "sphere", "radius": 0.5, "material": "n", "transform": {"translate": [5, 5, -2]}}])",
         33, 33, 4);
     Planes img(33, 33);
-    marcher::render_cpu(*prog, marcher::precise_preset(), img.view());
+    marcher::render_cpu(*prog, marcher::precise_preset().march, {33, 33, 4}, img.view());
     const size_t c = img.at(16, 16);
     CHECK_THAT(img.z[c], WithinAbs(1.5, 2e-5));
     CHECK(img.mask[c] == 1.0f);
@@ -158,7 +164,7 @@ TEST_CASE("the mask is the analytic sphere's silhouette through every pixel cent
       "surfaces": [{"type": "sphere", "radius": 0.45, "material": "white", "transform": {"translate": [0.5, 0.05, -2.2]}}]})";
     const auto prog = test::compile_text(text);
     Planes img(64, 40);
-    marcher::render_cpu(*prog, marcher::precise_preset(), img.view());
+    marcher::render_cpu(*prog, marcher::precise_preset().march, test::image_of(text), img.view());
     const SilhouetteCheck sil =
         check_silhouette(img.mask, 64, 40, dvec3(0.3, 0.2, 0.5), dvec3(0.1, -0.1, -2),
                          dvec3(0.1, 1, 0), 35.0, dvec3(0.5, 0.05, -2.2), 0.45);
@@ -175,7 +181,7 @@ TEST_CASE("misses show the paper's sky gradient", "[render][shading]") {
       "materials": {}, "surfaces": []})";
     const auto prog = test::compile_text(text);
     Planes img(9, 9);
-    marcher::render_cpu(*prog, marcher::precise_preset(), img.view());
+    marcher::render_cpu(*prog, marcher::precise_preset().march, test::image_of(text), img.view());
     // Pixel (4, 0): direction (0, tan(45deg) * (1 - 1/9), -1) normalised.
     const double y = 8.0 / 9.0, dy = y / std::sqrt(y * y + 1.0), f = 0.5 * (dy + 1.0);
     const size_t i = img.at(4, 0);
@@ -196,7 +202,7 @@ TEST_CASE("diffuse shading follows the paper's Phong formula", "[render][shading
       "surfaces": [{"type": "sphere", "radius": 0.5, "material": "phong", "transform": {"translate": [0, 0, -2]}}]})";
     const auto prog = test::compile_text(text);
     Planes img(1, 1);
-    marcher::render_cpu(*prog, marcher::precise_preset(), img.view());
+    marcher::render_cpu(*prog, marcher::precise_preset().march, test::image_of(text), img.view());
     CHECK_THAT(img.rgb[0], WithinAbs(0.55, 1e-4));
 
     // A light from behind the surface (N.L < 0) contributes nothing: ambient only.

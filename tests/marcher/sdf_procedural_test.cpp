@@ -1,4 +1,5 @@
 // marcher/sdf_procedural.h: displaced spheres and the Mandelbulb estimator.
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "marcher/sdf_procedural.h"
 #include "tests/support/scene_text.h"
@@ -77,12 +78,12 @@ TEST_CASE("halving the step leaves the hit mask of displaced spheres unchanged",
     auto halved = test::compile_surfaces(surfaces, 96, 48);
     for (int i = 0; i < halved->count; ++i) halved->code[i].inv_lipschitz *= 0.5f;
     std::vector<float> rgb_a(3 * 96 * 48), rgb_b(3 * 96 * 48), mask_a(96 * 48), mask_b(96 * 48);
-    marcher::FrameView a{96, 48, rgb_a.data()}, b{96, 48, rgb_b.data()};
+    image::View a{96, 48, rgb_a.data()}, b{96, 48, rgb_b.data()};
     a.mask = mask_a.data(), b.mask = mask_b.data();
-    marcher::MarchParams mp = marcher::precise_preset();
+    marcher::MarchParams mp = marcher::precise_preset().march;
     mp.max_steps = 4000; // half steps need about twice as many
-    marcher::render_cpu(*full, mp, a);
-    marcher::render_cpu(*halved, mp, b);
+    marcher::render_cpu(*full, mp, {96, 48}, a);
+    marcher::render_cpu(*halved, mp, {96, 48}, b);
     int hits = 0, differ = 0;
     for (size_t i = 0; i < mask_a.size(); ++i)
         hits += mask_a[i] > 0.5f, differ += mask_a[i] != mask_b[i];

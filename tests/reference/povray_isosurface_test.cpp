@@ -9,11 +9,13 @@
 
 #include "experiments/validate/compare.h"
 #include "marcher/compile.h"
+#include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
 #include "tests/support/external_program.h"
 #include "tests/support/sdl_text.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -34,7 +36,7 @@ using reference::povray::Unsupported;
 using Geometry = SdlOptions::Geometry;
 using test::vector_after;
 
-const std::string kSourceDir = MARCHLAB_SOURCE_DIR;
+const std::string kSourceDir = test::kSourceDir;
 
 scene::Scene parse(const std::string& surfaces, int width = 8, int height = 8) {
     return scene::parse_scene(R"({
@@ -77,11 +79,11 @@ PovRun render_pov(const scene::Scene& s, Geometry g) {
 
 image::AovImage render_marcher(const scene::Scene& s) {
     image::AovImage img(s.image.width, s.image.height, true);
-    marcher::FrameView v;
+    image::View v;
     v.width = img.width, v.height = img.height, v.rgb = img.rgb.data(), v.z = img.z.data();
     v.normal = img.normal.data(), v.mask = img.mask.data(), v.steps = img.steps.data();
     v.id = img.id.data();
-    marcher::render_cpu(*marcher::compile(s), marcher::precise_preset(), v);
+    marcher::render_cpu(*marcher::compile(s), marcher::precise_preset().march, s.image, v);
     return img;
 }
 
@@ -289,7 +291,7 @@ TEST_CASE("sdl isosurface: refusals name the node", "[povray][sdl][isosurface]")
 }
 
 TEST_CASE("povray isosurface functions: values at points worked out by hand",
-          "[povray][isosurface]") {
+          "[povray][isosurface][external]") {
     if (!have_povray()) return;
     std::string surfaces;
     std::vector<std::vector<glm::dvec3>> points;
@@ -337,7 +339,8 @@ TEST_CASE("povray isosurface functions: values at points worked out by hand",
     }
 }
 
-TEST_CASE("povray isosurface: depths on rays worked out by hand", "[povray][isosurface]") {
+TEST_CASE("povray isosurface: depths on rays worked out by hand",
+          "[povray][isosurface][external]") {
     if (!have_povray()) return;
     // Camera at z = 5 looking down -z: the centre pixel of a 1 x 1 image is the ray along -z.
     SECTION("smooth union of two spheres: on the symmetry plane smin = a - k/4") {
@@ -364,7 +367,7 @@ TEST_CASE("povray isosurface: depths on rays worked out by hand", "[povray][isos
 }
 
 TEST_CASE("povray isosurfaces agree with POV-Ray's exact objects on analytic scenes",
-          "[povray][isosurface]") {
+          "[povray][isosurface][external]") {
     if (!have_povray()) return;
     for (const char* name : {"primitives", "csg", "boxes"}) {
         scene::Scene s = scene_file(std::string("scenes/") + name + ".json", 96);
@@ -383,7 +386,7 @@ TEST_CASE("povray isosurfaces agree with POV-Ray's exact objects on analytic sce
 }
 
 TEST_CASE("povray isosurfaces agree with the marcher where no exact form exists",
-          "[povray][isosurface]") {
+          "[povray][isosurface][external]") {
     if (!have_povray()) return;
     // teaser.json without its cloud sphere: a perturbed sphere, and nested smooth difference
     // and intersection of rotated cylinders.
@@ -402,7 +405,8 @@ TEST_CASE("povray isosurfaces agree with the marcher where no exact form exists"
     }
 }
 
-TEST_CASE("povray isosurface functions stay within max_gradient 1", "[povray][isosurface]") {
+TEST_CASE("povray isosurface functions stay within max_gradient 1",
+          "[povray][isosurface][external]") {
     if (!have_povray()) return;
     // The perturbed sphere (whose raw d has gradients up to 1 + |A| f = 2.2 here) and the
     // widest smooth union of smooth.json.

@@ -13,6 +13,7 @@
 #include "scenes/loader.h"
 #include "tests/support/external_program.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -33,8 +34,7 @@ bool have_blender() {
 }
 
 scene::Scene small(const std::string& name, int width) {
-    scene::Scene s =
-        scene::load_scene(std::string(MARCHLAB_SOURCE_DIR) + "/scenes/" + name + ".json");
+    scene::Scene s = scene::load_scene(std::string(test::kSourceDir) + "/scenes/" + name + ".json");
     s.image.height = std::max(1, int(std::lround(double(width) * s.image.height / s.image.width)));
     s.image.width = width, s.image.spp = 1;
     return s;
@@ -56,7 +56,7 @@ scene::Scene one_sphere(const std::string& material) {
 
 TEST_CASE("blender depth, normal, mask, id and colour agree with Embree within the tessellation "
           "bound on the canonical scenes",
-          "[blender]") {
+          "[blender][external]") {
     if (!have_blender()) return;
     for (const char* name : {"spheres", "primitives", "csg", "boxes"}) {
         const scene::Scene s = small(name, 96);
@@ -91,7 +91,7 @@ TEST_CASE("blender depth, normal, mask, id and colour agree with Embree within t
 }
 
 TEST_CASE("blender normals material shows marchlab's y-up normal, not Blender's z-up one",
-          "[blender]") {
+          "[blender][external]") {
     // Each pixel-centre ray of one_sphere() is intersected with the sphere in closed form
     // (centre (0.3, 0.2, -3), radius 0.5, as its text says), and Blender's colour must be
     // (n + 1) / 2 of that true y-up normal n, its normal AOV n itself, within what the
@@ -184,7 +184,7 @@ TEST_CASE("blender normals material shows marchlab's y-up normal, not Blender's 
 }
 
 TEST_CASE("blender's script refuses a file that is not its scene format, in one line",
-          "[blender]") {
+          "[blender][external]") {
     if (!have_blender()) return;
     test::TempDir dir;
     std::ofstream(dir.file("build_scene.py")) << reference::blender::build_scene_script();

@@ -11,6 +11,7 @@
 #include "scenes/loader.h"
 #include "tests/support/external_program.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -64,7 +65,8 @@ glm::dvec2 centroid(const std::vector<float>& mask, int width) {
 
 } // namespace
 
-TEST_CASE("povray camera: an off-centre sphere lands on the same pixels as in Embree", "[povray]") {
+TEST_CASE("povray camera: an off-centre sphere lands on the same pixels as in Embree",
+          "[povray][external]") {
     if (!have_povray()) return;
     const scene::Scene s = off_centre_sphere();
     const image::AovImage pov = render_pov(s), ref = render_ref(s);
@@ -92,11 +94,11 @@ TEST_CASE("povray camera: an off-centre sphere lands on the same pixels as in Em
 }
 
 TEST_CASE("povray depth, normal, mask and id agree with Embree on the canonical scenes",
-          "[povray]") {
+          "[povray][external]") {
     if (!have_povray()) return;
     for (const char* name : {"spheres", "primitives", "csg", "boxes"}) {
         scene::Scene s =
-            scene::load_scene(std::string(MARCHLAB_SOURCE_DIR) + "/scenes/" + name + ".json");
+            scene::load_scene(std::string(test::kSourceDir) + "/scenes/" + name + ".json");
         s.image.height = std::max(1, int(std::lround(96.0 * s.image.height / s.image.width)));
         s.image.width = 96, s.image.spp = 1;
         PovrayOptions opt;
@@ -118,7 +120,7 @@ TEST_CASE("povray depth, normal, mask and id agree with Embree on the canonical 
 }
 
 TEST_CASE("povray normals material: (N + 1) / 2 in world axes on rotated leaves and CSG cuts",
-          "[povray]") {
+          "[povray][external]") {
     if (!have_povray()) return;
     const scene::Scene s = scene::parse_scene(R"({
       "camera": {"lookfrom": [0.5, 1.5, 6], "lookat": [0, 0, 0], "vfov": 40},

@@ -5,6 +5,8 @@
 // Each run gets a fresh temporary directory; the runs are started a few at a time, since each
 // start of the binary costs about half a second.
 #include "tests/support/scene_files.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -34,30 +36,8 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-const fs::path kSourceDir = MARCHLAB_SOURCE_DIR;
-const std::string kBinary = MARCHLAB_BINARY;
-
-// A new, empty directory under the system's temporary directory, removed with its contents
-// when this goes out of scope.
-class TempDir {
-public:
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "marchlab-bad-scenes-XXXXXX").string();
-        if (!::mkdtemp(tmpl.data()))
-            throw std::runtime_error("mkdtemp: " + std::string(std::strerror(errno)));
-        path_ = tmpl;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
+const fs::path kSourceDir = test::kSourceDir;
+const std::string kBinary = test::kMarchlabBinary;
 
 std::string read_file(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -71,6 +51,28 @@ void write_file(const fs::path& p, const std::string& bytes) {
 
 std::vector<fs::path> bad_scene_files() {
     return test::json_files_in(kSourceDir / "tests/data/bad_scenes");
+}
+
+// Under the sanitizers, where a process start costs about a second, the CLI is run on one file
+// of each kind of refusal (the loader test reads every file in-process in both builds).
+const std::vector<std::string> kRepresentative = {
+    "syntax_unclosed_brace.json", "duplicate_key.json",       "type_string_radius.json",
+    "missing_sphere_radius.json", "unknown_key_surface.json", "nesting_too_deep.json",
+    "number_overflow_float.json", "camera_vup_parallel.json", "unknown_material_name.json",
+    "image_width_zero.json"};
+
+std::vector<fs::path> cli_scene_files() {
+    std::vector<fs::path> files = bad_scene_files();
+#ifdef MARCHLAB_CLI_REPRESENTATIVE_ONLY
+    std::erase_if(files, [](const fs::path& f) {
+        return std::find(kRepresentative.begin(), kRepresentative.end(), f.filename().string()) ==
+               kRepresentative.end();
+    });
+    REQUIRE(files.size() == kRepresentative.size()); // every one of them still exists
+#else
+    REQUIRE(files.size() >= 30);
+#endif
+    return files;
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -135,7 +137,7 @@ public:
 
 private:
     fs::path scene_;
-    TempDir dir_;
+    test::TempDir dir_;
     pid_t pid_ = -1;
     int status_ = 0;
     std::string stdout_, stderr_;
@@ -168,8 +170,7 @@ void check_refused(const CliRun& run, const std::string& expect) {
 
 TEST_CASE("cli: every bad scene is refused with one error line and no output",
           "[scenes][cli][bad_scenes]") {
-    const std::vector<fs::path> files = bad_scene_files();
-    REQUIRE(files.size() >= 30);
+    const std::vector<fs::path> files = cli_scene_files();
     std::deque<CliRun> runs; // CliRun owns its directory, so it stays in place
     for (const auto& f : files) runs.emplace_back(f);
     run_all(runs);
@@ -212,7 +213,7 @@ TEST_CASE("cli: a bad scene leaves existing outputs byte for byte as they were",
 TEST_CASE("cli: the harness sees the outputs of a good scene", "[scenes][cli][bad_scenes]") {
     // The control for the tests above: the same command on a valid scene (a tiny one, so that
     // this stays quick) writes both files, so their absence above means something.
-    TempDir dir;
+    test::TempDir dir;
     const fs::path scene = dir.path() / "good.json";
     write_file(scene, R"json({
   "camera": { "lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 60 },

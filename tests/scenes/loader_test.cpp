@@ -5,6 +5,7 @@
 #include "scenes/loader.h"
 
 #include "tests/support/scene_files.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
@@ -83,7 +84,7 @@ void check_materials(const scene::Scene& s, const scene::Node& n, bool inherited
     }
 }
 
-const fs::path kSourceDir = MARCHLAB_SOURCE_DIR;
+const fs::path kSourceDir = test::kSourceDir;
 
 const char* const kFullScene = R"json(// A scene that sets every field the format has.
 {

@@ -34,6 +34,12 @@ inline std::unique_ptr<marcher::Program> compile_text(const std::string& text) {
     return marcher::compile(scene::parse_scene(text, "test.json"));
 }
 
+// The scene text's own render settings (its "image" object), for renders of compile_text's
+// program.
+inline scene::ImageSettings image_of(const std::string& text) {
+    return scene::parse_scene(text, "test.json").image;
+}
+
 inline std::unique_ptr<marcher::Program>
 compile_surfaces(const std::string& surfaces, int width = 32, int height = 32, int spp = 1) {
     return compile_text(scene_json(surfaces, width, height, spp));

@@ -1,8 +1,13 @@
 // A fresh temporary directory for one test, removed with everything in it afterwards.
+// mkdtemp makes the name unique and the directory private, even for tests run in parallel.
 #pragma once
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <random>
+#include <stdexcept>
 #include <string>
 
 namespace test {
@@ -10,10 +15,11 @@ namespace test {
 class TempDir {
 public:
     TempDir() {
-        std::random_device rd;
-        path_ = std::filesystem::temp_directory_path() /
-                ("marchlab-test-" + std::to_string(rd()) + std::to_string(rd()));
-        std::filesystem::create_directories(path_);
+        std::string tmpl =
+            (std::filesystem::temp_directory_path() / "marchlab-test-XXXXXX").string();
+        if (!::mkdtemp(tmpl.data()))
+            throw std::runtime_error("mkdtemp: " + std::string(std::strerror(errno)));
+        path_ = tmpl;
     }
     ~TempDir() {
         std::error_code ec;

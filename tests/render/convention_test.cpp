@@ -4,7 +4,7 @@
 // axis (POV-Ray's left-handedness), a swapped up axis (Blender's z-up), a horizontal-for-
 // vertical fov or a flipped image row order each move the sphere by many pixels. POV-Ray and
 // Blender are external programs: without them their part passes with a warning.
-#include "experiments/render/backend.h"
+#include "render/backend.h"
 #include "scenes/loader.h"
 #include "tests/support/external_program.h"
 
@@ -51,7 +51,7 @@ glm::dvec2 centroid(const image::AovImage& img, int& count) {
 } // namespace
 
 TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers",
-          "[convention][povray][blender]") {
+          "[convention][povray][blender][external]") {
     const scene::Scene s = scene::parse_scene(kScene, "convention.json");
     const glm::dvec2 expected = project(s, {1.1, 0.9, -0.5});
     // Right of and above the image centre, clear of the edges.

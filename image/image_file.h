@@ -1,14 +1,13 @@
-// An image with its AOVs, owned on the host, and its files (through OpenImageIO).
-//
-// Every renderer (the marcher's backends and the reference renderers) fills one of these, so
-// the experiments compare like with like. Files are written atomically: into a temporary file
-// beside the target, then renamed, so a failed or interrupted write leaves any previous file
-// untouched and never a partial one.
+// An AovImage's files, through OpenImageIO. Files are written atomically: into a temporary
+// file beside the target, then renamed, so a failed or interrupted write leaves any previous
+// file untouched and never a partial one.
 //
 // File layout: PNG holds the colour alone (8 bits, values as rendered, clamped to [0, 1], no
 // transfer curve, as in the paper). EXR holds 32-bit float channels R, G, B, Z (distance along
 // the unit pixel-centre ray), N.X, N.Y, N.Z (unit normal), mask, steps and id.
 #pragma once
+
+#include "image/aov_image.h"
 
 #include <stdexcept>
 #include <string>
@@ -16,19 +15,6 @@
 #include <vector>
 
 namespace image {
-
-struct AovImage {
-    int width = 0, height = 0;
-    std::vector<float> rgb;    // 3 per pixel
-    std::vector<float> z;      // the AOVs: empty when not rendered
-    std::vector<float> normal; // 3 per pixel
-    std::vector<float> mask, steps, id;
-
-    AovImage() = default;
-    AovImage(int w, int h, bool with_aovs);
-    bool has_aovs() const { return !z.empty(); }
-    size_t pixels() const { return size_t(width) * size_t(height); }
-};
 
 class ImageError : public std::runtime_error {
 public:

@@ -1,4 +1,4 @@
-#include "experiments/image/aov_image.h"
+#include "image/image_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -39,17 +39,6 @@ std::vector<float> interleave(const AovImage& img) {
 }
 
 } // namespace
-
-AovImage::AovImage(int w, int h, bool with_aovs) : width(w), height(h) {
-    const size_t n = pixels();
-    rgb.assign(3 * n, 0.0f);
-    if (!with_aovs) return;
-    z.assign(n, 0.0f);
-    normal.assign(3 * n, 0.0f);
-    mask.assign(n, 0.0f);
-    steps.assign(n, 0.0f);
-    id.assign(n, -1.0f);
-}
 
 FileKind file_kind(const std::string& path) {
     const std::string ext = lower_extension(path);

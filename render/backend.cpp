@@ -1,12 +1,12 @@
-#include "experiments/render/backend.h"
+#include "render/backend.h"
 
 #include "cuda/render_cuda.h"
-#include "experiments/render/resources.h"
 #include "marcher/compile.h"
 #include "marcher/render_cpu.h"
 #include "reference/blender/render_blender.h"
 #include "reference/embree/render_embree.h"
 #include "reference/povray/render_povray.h"
+#include "render/resources.h"
 
 namespace render {
 
@@ -52,31 +52,21 @@ namespace {
 
 std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req) {
     try {
-        return marcher::compile(s, {.bounds = req.march.bounds, .clip = req.march.clip});
+        return marcher::compile(s, req.compile);
     } catch (const marcher::CompileError& e) {
         throw Unsupported(e.what());
     }
-}
-
-marcher::FrameView view_of(image::AovImage& img) {
-    marcher::FrameView v;
-    v.width = img.width, v.height = img.height, v.rgb = img.rgb.data();
-    if (img.has_aovs()) {
-        v.z = img.z.data(), v.normal = img.normal.data(), v.mask = img.mask.data();
-        v.steps = img.steps.data(), v.id = img.id.data();
-    }
-    return v;
 }
 
 Outcome render_cpu(const scene::Scene& s, const Request& req) {
     const auto prog = compile(s, req);
     Outcome out;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
-    const marcher::FrameView v = view_of(out.image);
+    const image::View v = image::view_of(out.image);
     marcher::CpuOptions opt;
     opt.threads = req.threads, opt.tile = req.tile, opt.pixels_done = req.pixels_done,
     opt.cancel = req.cancel;
-    const marcher::RenderStats st = marcher::render_cpu(*prog, req.march, v, opt);
+    const marcher::RenderStats st = marcher::render_cpu(*prog, req.march, s.image, v, opt);
     out.seconds = st.seconds, out.rays = st.rays, out.mean_steps = st.mean_steps();
     out.max_steps = st.max_steps, out.cancelled = st.cancelled;
     return out;
@@ -155,8 +145,8 @@ Outcome render_cuda(const scene::Scene& s, const Request& req) {
     out.used = Backend::Cuda;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     try {
-        const auto t = cuda_backend::render_cuda(*prog, req.march, view_of(out.image),
-                                                 {req.block_x, req.block_y});
+        const auto t = cuda_backend::render_cuda(
+            *prog, req.march, s.image, image::view_of(out.image), {req.block_x, req.block_y});
         out.kernel_ms = t.kernel_ms, out.seconds = t.total_ms * 1e-3;
     } catch (const cuda_backend::CudaError& e) {
         throw Unsupported(e.what());
@@ -174,7 +164,12 @@ Outcome render_cuda(const scene::Scene& s, const Request& req) {
 
 } // namespace
 
-Outcome render_scene(const scene::Scene& s, const Request& req) {
+Outcome render_scene(const scene::Scene& described, const Request& req) {
+    // Every backend renders the scene at the settings asked for: the marcher compiles without
+    // them (marcher/frame.h) and the references read them from the scene.
+    scene::Scene resized;
+    if (req.image) resized = described, resized.image = *req.image;
+    const scene::Scene& s = req.image ? resized : described;
     try {
         check_memory(s.image.width, s.image.height, req.aovs, available_bytes());
     } catch (const std::runtime_error& e) {

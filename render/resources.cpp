@@ -1,4 +1,4 @@
-#include "experiments/render/resources.h"
+#include "render/resources.h"
 
 #include <cstdio>
 #include <fstream>

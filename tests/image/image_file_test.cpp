@@ -1,5 +1,5 @@
-// experiments/image/aov_image.h: files written through OpenImageIO and read back.
-#include "experiments/image/aov_image.h"
+// image/image_file.h: files written through OpenImageIO and read back.
+#include "image/image_file.h"
 #include "tests/support/temp_dir.h"
 
 #include <OpenImageIO/imageio.h>
@@ -69,7 +69,7 @@ TEST_CASE("PNG holds the colour quantised to 8 bits", "[image]") {
 }
 
 TEST_CASE("writes are atomic: no temporary files remain, failures keep the old file", "[image]") {
-    // Atomic means written beside the target and renamed over it (aov_image.h): a successful
+    // Atomic means written beside the target and renamed over it (image_file.h): a successful
     // overwrite leaves a new inode at the path (a writer that truncated and rewrote the old
     // file in place would keep its inode), and a refused write leaves the old file's inode and
     // bytes as they were.

@@ -2,12 +2,14 @@
 // and the Embree, POV-Ray and Blender references, each filling the same AovImage.
 #pragma once
 
-#include "experiments/image/aov_image.h"
+#include "image/aov_image.h"
+#include "marcher/compile_options.h"
 #include "marcher/march.h"
 #include "scenes/scene_desc.h"
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,10 +25,13 @@ const char* backend_name(Backend b);
 
 struct Request {
     Backend backend = Backend::Cpu;
-    marcher::MarchParams march;  // the marcher's; ignored by the references
-    double max_distance = 1e300; // references: hits beyond count as misses (validation: t_max)
-    int threads = 0;             // 0: all
-    int tool_timeout_s = 600;    // POV-Ray and Blender: stopped (and an error) after this long
+    // The render settings (size, spp, seed); the scene file's own when empty.
+    std::optional<scene::ImageSettings> image;
+    marcher::CompileOptions compile; // the marcher's; ignored by the references
+    marcher::MarchParams march;      // the marcher's; ignored by the references
+    double max_distance = 1e300;     // references: hits beyond count as misses (validation: t_max)
+    int threads = 0;                 // 0: all
+    int tool_timeout_s = 600;        // POV-Ray and Blender: stopped (and an error) after this long
     int tile = 16;
     int block_x = 8, block_y = 8; // CUDA thread block
     bool aovs = false;
@@ -59,7 +64,7 @@ struct Unsupported : std::runtime_error {
 // Whether this build has the CUDA backend and a GPU is usable, and a line saying which or why not.
 bool cuda_available(std::string* description = nullptr);
 
-// Renders the scene as described (its image settings included). Throws Unsupported (also
+// Renders the scene at req.image's settings, or its own. Throws Unsupported (also
 // when the image would not fit in memory, resources.h), and std::runtime_error when a CUDA
 // call fails.
 Outcome render_scene(const scene::Scene& scene, const Request& req);
