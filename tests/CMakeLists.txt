@@ -15,12 +15,12 @@ if(MARCHLAB_HAVE_CUDA)
   target_link_libraries(cuda_gpu_agreement PRIVATE marchlab_cuda marchlab_marcher
                         marchlab_test_paths)
   add_test(NAME cuda_gpu_agrees_with_cpu COMMAND cuda_gpu_agreement)
-  set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(cuda_gpu_agrees_with_cpu PROPERTIES SKIP_RETURN_CODE 77 LABELS cuda)
   add_executable(cuda_kernel_resources cuda/kernel_resources_test.cpp)
   target_link_libraries(cuda_kernel_resources PRIVATE marchlab_cuda marchlab_marcher
                         marchlab_test_paths)
   add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
-  set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77 LABELS cuda)
 endif()
 
 # The minimal build (CMakeLists.txt, for GPU machines) has those alone: they need no Catch2.
@@ -45,7 +45,8 @@ target_precompile_headers(marchlab_catch_pch PRIVATE <catch2/catch.hpp>)
 # Blender themselves (Catch2 tag [external]) are labelled `external` as well: their time is
 # the external program's, so the sanitizer build leaves them out (tests/run.sh). A case whose
 # external renderer is missing says so (tests/support/external_program.h) and is reported
-# skipped, not passed.
+# skipped, not passed. Hidden cases (Catch2 tags [.name], such as the minutes-long
+# "[.certify]" of noise_test.cpp) stay out of CTest, as Catch2 leaves them out of a plain run.
 # marchlab_test(NAME LAYER [EXTERNAL | EXTERNAL_ONLY] SOURCES...): EXTERNAL when the binary
 # also has [external] cases, EXTERNAL_ONLY when it has nothing else (Catch2 warns about an
 # empty test spec).
@@ -56,15 +57,29 @@ function(marchlab_test name layer)
   target_precompile_headers(${name} REUSE_FROM marchlab_catch_pch)
   add_dependencies(${name} marchlab)
   set(skip SKIP_REGULAR_EXPRESSION "is not installed \\(apt-get install")
+  if(MARCHLAB_SANITIZE)
+    # Under the sanitizers a process start costs 0.65 s where OpenImageIO's 262 libraries are
+    # loaded, more than most cases take: one CTest test per source file there (the failing
+    # case is named in its output), and no [external] cases at all.
+    if(NOT arg_EXTERNAL_ONLY)
+      foreach(source ${arg_UNPARSED_ARGUMENTS})
+        get_filename_component(file ${source} NAME_WE)
+        add_test(NAME "${name}: ${file}" COMMAND ${name} -# "[#${file}]~[.]~[external]"
+                 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+        set_tests_properties("${name}: ${file}" PROPERTIES LABELS ${layer})
+      endforeach()
+    endif()
+    return()
+  endif()
   if(NOT arg_EXTERNAL_ONLY)
-    catch_discover_tests(${name} TEST_SPEC "~[external]"
+    catch_discover_tests(${name} TEST_SPEC "~[.]~[external]"
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES LABELS ${layer} ${skip})
   endif()
   if(arg_EXTERNAL OR arg_EXTERNAL_ONLY)
     # PROPERTIES cannot carry a list (Catch's script splits it), so the two labels are set by
     # a CTest include file read after the discovered tests.
-    catch_discover_tests(${name} TEST_SPEC "[external]" TEST_LIST ${name}_external
+    catch_discover_tests(${name} TEST_SPEC "[external]~[.]" TEST_LIST ${name}_external
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES ${skip})
     set(labels ${CMAKE_CURRENT_BINARY_DIR}/${name}_external_labels.cmake)
@@ -132,6 +147,18 @@ marchlab_test(experiments_tests experiments
   support/render_agreement_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck
                       marchlab_speedup marchlab_regress marchlab_image_file)
+
+# The longest cases of the Release build (tests/run.sh prints each one's time) carry a COST,
+# as the long tests below do: CTest starts them first, and the short ones fill the other core.
+if(NOT MARCHLAB_SANITIZE)
+  set(costs ${CMAKE_CURRENT_BINARY_DIR}/case_costs.cmake)
+  file(WRITE ${costs} "set_tests_properties(\n"
+       "  [==[cli: every bad scene is refused with one error line and no output]==]\n"
+       "  [==[blender depth, normal, mask, id and colour agree with Embree within the "
+       "tessellation bound on the canonical scenes]==]\n"
+       "  PROPERTIES COST 30)\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${costs})
+endif()
 
 # The scene fuzzer's bounded run (clang sanitizer build only).
 if(MARCHLAB_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
