@@ -64,9 +64,12 @@ function(marchlab_test name layer)
     if(NOT arg_EXTERNAL_ONLY)
       foreach(source ${arg_UNPARSED_ARGUMENTS})
         get_filename_component(file ${source} NAME_WE)
-        add_test(NAME "${name}: ${file}" COMMAND ${name} -# "[#${file}]~[.]~[external]"
+        add_test(NAME "${name}: ${file}"
+                 COMMAND ${name} --filenames-as-tags "[#${file}]~[.]~[external]"
                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-        set_tests_properties("${name}: ${file}" PROPERTIES LABELS ${layer})
+        # Catch2 exits 0 when a spec matches nothing: that is a failure here.
+        set_tests_properties("${name}: ${file}" PROPERTIES LABELS ${layer}
+                             FAIL_REGULAR_EXPRESSION "No tests ran")
       endforeach()
     endif()
     return()
@@ -204,7 +207,7 @@ set_tests_properties(validate_four_renderers PROPERTIES LABELS "experiments;exte
 if(NOT MARCHLAB_SANITIZE)
   add_test(NAME minimal_build_runs_speedup
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build_test.sh ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/minimal)
+                   ${CMAKE_BINARY_DIR}-minimal)
   set_tests_properties(minimal_build_runs_speedup PROPERTIES TIMEOUT 600 LABELS house COST 60)
   # A fresh Debian 12 with CUDA 13 configures (the top CMakeLists.txt's minimum says why).
   add_test(NAME configure_with_cuda13_and_cmake_3_25

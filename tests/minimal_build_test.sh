@@ -7,19 +7,23 @@
 # machine whose nvcc cannot compile gets a build without CUDA and a line saying why, not a
 # failed configure: the nvcc found here (CUDACXX) is one that always fails.
 #
+# The compile flags are the Release build's, and BUILD_DIR lies as deep below SOURCE_DIR as
+# that build (tests/CMakeLists.txt passes build-minimal beside build/): ccache rewrites paths
+# relative to the build directory, so the compiles the two share come from its cache.
+#
 # Usage: tests/minimal_build_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
 rm -rf "$build"
-mkdir -p "$build.bin"
-printf '#!/bin/sh\necho "nvcc: broken on purpose" >&2\nexit 1\n' >"$build.bin/nvcc"
-chmod +x "$build.bin/nvcc"
-CUDACXX="$build.bin/nvcc" cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DMARCHLAB_MINIMAL=ON -DMARCHLAB_NATIVE=OFF >"$build.log" 2>&1 ||
-    { cat "$build.log"; exit 1; }
-grep -q 'CUDA backend: off (no working nvcc found' "$build.log" ||
-    { echo "configure did not say why CUDA is off:"; cat "$build.log"; exit 1; }
-cmake --build "$build" --target marchlab >>"$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+mkdir -p "$build/fake-nvcc"
+log=$build/test.log
+printf '#!/bin/sh\necho "nvcc: broken on purpose" >&2\nexit 1\n' >"$build/fake-nvcc/nvcc"
+chmod +x "$build/fake-nvcc/nvcc"
+CUDACXX="$build/fake-nvcc/nvcc" cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DMARCHLAB_MINIMAL=ON >"$log" 2>&1 || { cat "$log"; exit 1; }
+grep -q 'CUDA backend: off (no working nvcc found' "$log" ||
+    { echo "configure did not say why CUDA is off:"; cat "$log"; exit 1; }
+cmake --build "$build" --target marchlab >>"$log" 2>&1 || { tail -30 "$log"; exit 1; }
 # Only speedup is there: the other subcommands are not built.
 "$build/marchlab" --help | grep -q '^  speedup ' || { echo "no speedup subcommand"; exit 1; }
 if "$build/marchlab" render "$src/scenes/spheres.json" -o "$build/x.png" >/dev/null 2>&1; then
