@@ -60,6 +60,14 @@ SDF_WAYS = [
 TIME_UNIT_S = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 
+
+def split_preset(p):
+    """A preset as {"march": ..., "compile": ...}; files written before the compile options
+    left the march parameters had them all in one object (bounds and clip beside eps)."""
+    if "march" in p:
+        return p
+    return {"march": p, "compile": {"bounds": p.get("bounds"), "clip": p.get("clip")}}
+
 def load(path):
     try:
         with open(path) as f:
@@ -299,16 +307,19 @@ def main():
         w(f"| {x['threads']} | {x['preset']} | {x['s']:.3f}{sd} | {x['mrays']:.2f} | "
           f"{x['steps']:.2f} | {ms} | {sp} |")
     w("")
-    try:
-        presets = {k: json.loads(rctx[f"marchlab_{k}_preset"]) for k in ("precise", "paper")}
+    if "marchlab_precise_preset" in rctx:
+        presets = {k: split_preset(json.loads(rctx[f"marchlab_{k}_preset"]))
+                   for k in ("precise", "paper")}
 
         def desc(p):
-            return (f"eps {p['eps']:.3g}, min step {p['min_step']:g}, t_max {p['t_max']:g}, "
-                    f"max steps {p['max_steps']}, normal h {p['normal_h']:.3g}")
-        w(f"Presets (`marcher/march.h`): *precise*: {desc(presets['precise'])}, over-relaxation "
-          f"omega {presets['precise'].get('omega', 1):g}, bounding spheres "
-          f"{'on' if presets['precise'].get('bounds') else 'off'}, ray clipping "
-          f"{'on' if presets['precise'].get('clip') else 'off'}; *plain*: the same with omega 1 "
+            m = p["march"]
+            return (f"eps {m['eps']:.3g}, min step {m['min_step']:g}, t_max {m['t_max']:g}, "
+                    f"max steps {m['max_steps']}, normal h {m['normal_h']:.3g}")
+        pm, pc = presets["precise"]["march"], presets["precise"]["compile"]
+        w(f"Presets (`marcher/preset.h`): *precise*: {desc(presets['precise'])}, "
+          f"over-relaxation omega {pm.get('omega', 1):g}, bounding spheres "
+          f"{'on' if pc.get('bounds') else 'off'}, ray clipping "
+          f"{'on' if pc.get('clip') else 'off'}; *plain*: the same with omega 1 "
           f"and neither bounds nor clipping (sphere tracing as in the paper, with the precise "
           f"thresholds); *paper*: {desc(presets['paper'])}. The paper preset's hits come from "
           "overshooting into the surface (steps of at least 0.001), so its step counts and "
@@ -318,8 +329,6 @@ def main():
           "recomputed in double, with the same cameras, samples and (double-precision) "
           "shading; its clock includes building the BVH.")
         w("")
-    except (KeyError, ValueError):
-        pass
 
     # --- Marcher against Embree, same scene, same threads ---------------------------------
     by = {(x["preset"], x["threads"]): x for x in rows if "error" not in x}
