@@ -214,8 +214,11 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
     // Without bounds first: that is the scene's own size, and its errors are the user's. If
     // the bounds then overflow the program, the scene is rendered without them.
     code(*prog, scene, false);
-    prog->options = {.bounds = false, .clip = options.clip};
-    if (options.clip) build_regions(scene, prog->regions);
+    prog->options = {.bounds = false, .clip = false};
+    if (options.clip) {
+        build_regions(scene, prog->regions);
+        prog->options.clip = prog->regions.count > 0;
+    }
     if (options.bounds) {
         try {
             code(*prog, scene, true);

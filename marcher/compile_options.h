@@ -1,6 +1,7 @@
 // How a scene is compiled: the accelerations that are built into the Program. They change how
 // much work a ray costs, never the distance or the hit it finds. The Program records the
-// options it was built with (Program::options), so a result can say what it ran.
+// options it applied (Program::options), and render::Outcome passes them on, so that a result
+// can say what it ran.
 #pragma once
 
 namespace marcher {

@@ -73,9 +73,10 @@ inline constexpr int kMaxMaterials = 64;
 inline constexpr int kMaxLights = 16;
 
 struct Program {
-    // How compile() built this. bounds is false where the guards would have overflowed the
-    // capacities and were left out; clip is true where regions were built (they may still be
-    // empty, which marches every ray from t = 0).
+    // What compile() built into this, which may be less than it was asked for: bounds is
+    // false where the guards would have overflowed the capacities and were left out; clip is
+    // false where the regions overflowed theirs or no surface is bounded (no region, so every
+    // ray is marched from t = 0).
     CompileOptions options;
 
     int count = 0;       // instructions used

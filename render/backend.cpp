@@ -61,6 +61,7 @@ std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& 
 Outcome render_cpu(const scene::Scene& s, const Request& req) {
     const auto prog = compile(s, req);
     Outcome out;
+    out.compiled = prog->options;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     const image::View v = image::view_of(out.image);
     marcher::CpuOptions opt;
@@ -142,6 +143,7 @@ Outcome render_cuda(const scene::Scene& s, const Request& req) {
 #ifdef MARCHLAB_HAVE_CUDA
     const auto prog = compile(s, req);
     Outcome out;
+    out.compiled = prog->options;
     out.used = Backend::Cuda;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
     try {

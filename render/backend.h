@@ -49,6 +49,9 @@ struct Outcome {
     Backend used = Backend::Cpu; // what actually rendered (Auto resolves to Cuda or Cpu)
     std::string note;            // e.g. why Auto fell back to the CPU
     double kernel_ms = 0.0;      // CUDA: the render kernel alone
+    // cpu and cuda: the compile options the Program applied (Program::options), which may be
+    // fewer than Request::compile asked for.
+    std::optional<marcher::CompileOptions> compiled;
     // Blender, per pixel: the depth error its tessellation and sampling explain, and the part
     // that tessellation alone explains (reference/blender/render_blender.h).
     std::vector<float> depth_bound, tessellation_bound;

@@ -96,7 +96,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda) {
         params["preset"] = a.march.preset;
         params["march"] = run_info::to_json(req.march);
-        params["compile"] = run_info::to_json(req.compile);
+        params["compile"] = run_info::to_json(result.compiled.value_or(req.compile));
     }
     const image::Metadata meta = {{"Software", "marchlab " MARCHLAB_VERSION},
                                   {"marchlab:command", run_info::command_line(inv.argc, inv.argv)},

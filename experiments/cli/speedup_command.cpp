@@ -211,6 +211,7 @@ void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_arg
     } catch (const marcher::CompileError& e) {
         throw CommandError(e.what());
     }
+    rep.parameters["compile"] = run_info::to_json(prog->options); // what it applied
     rep.flops_per_evaluation = speedup::flops_per_evaluation(*prog);
     for (const int size : a.sizes) {
         const marcher::RenderSettings settings{size, size, a.spp, base.image.seed};

@@ -372,6 +372,7 @@ TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]
         const scene::Scene s = parse(row_of_spheres(32));
         const marcher::RayRegions r = regions_of(s);
         CHECK(r.count == 63);
+        CHECK(marcher::compile(s)->options.clip);
         CHECK(empty(interval(r, 0.0f, glm::vec3(0.0f), away)));
         check_membership(s, glm::vec3(-3.2f, -0.2f, -3.2f), glm::vec3(3.4f, 0.2f, -2.8f), 11,
                          20000);
@@ -386,6 +387,7 @@ TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]
         // the rays that reach the last sphere are marched (whole): it is hit where it stands
         const auto prog = marcher::compile(s);
         CHECK(prog->regions.count == 0);
+        CHECK_FALSE(prog->options.clip); // the Program says it was not clipped
         marcher::MarchParams mp = marcher::precise_preset().march;
         const marcher::Hit h =
             marcher::march(*prog, mp, marcher::Ray{glm::vec3(3.4f, 0, 0), glm::vec3(0, 0, -1)});
