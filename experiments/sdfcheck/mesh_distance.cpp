@@ -1,6 +1,6 @@
 #include "experiments/sdfcheck/mesh_distance.h"
 
-#include "experiments/sdfcheck/closest_point_on_triangle.h"
+#include "reference/common/closest_point_on_triangle.h"
 
 #include <embree3/rtcore.h>
 
@@ -12,6 +12,7 @@
 namespace sdfcheck {
 
 using glm::dvec3;
+using reference::closest_point_on_triangle;
 
 struct MeshDistance::Impl {
     reference::Solid solid;

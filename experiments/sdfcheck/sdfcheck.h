@@ -27,8 +27,8 @@
 // coordinates of order 1 rounds by ~1e-7 absolute, which near the surface would otherwise read
 // as a large relative error although no marcher threshold (eps ~ 1e-4..1e-3) can see it.
 //
-// The pieces, one file each: sampling.h (the shell points), mesh_distance.h and
-// closest_point_on_triangle.h (Embree's point queries), csg_distance.h (exact hard CSG),
+// The pieces, one file each: sampling.h (the shell points), mesh_distance.h (Embree's point
+// queries, with reference/common/closest_point_on_triangle.h), csg_distance.h (exact hard CSG),
 // zero_set_distance.h (the numeric zero-set search), catalogue.h (the cases), report.h (the
 // markdown report). This header holds what a caller needs: a case, its options and result.
 #pragma once

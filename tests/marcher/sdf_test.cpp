@@ -3,7 +3,7 @@
 // Every primitive in sdf.h is documented as exact, so each one is compared, at thousands of
 // fixed-seed random points inside and around the shape, with a reference distance computed in
 // double precision from the documented geometry alone: polyhedra as triangle meshes written out
-// here with sdfcheck's closest-point-on-triangle routine (Ericson, Real-Time Collision
+// here with the references' closest-point-on-triangle routine (Ericson, Real-Time Collision
 // Detection, 5.1.5), the capped cylinder from its lateral surface and cap disks, and the
 // remaining shapes from their closed forms. The reference is evaluated at the very float point
 // handed to the code under test, so only the code's own rounding and mistakes show.
@@ -12,7 +12,7 @@
 // sampled directly (random point pairs, central differences).
 #include "marcher/sdf.h"
 
-#include "experiments/sdfcheck/closest_point_on_triangle.h"
+#include "reference/common/closest_point_on_triangle.h"
 
 #include <catch2/catch.hpp>
 
@@ -31,7 +31,7 @@ using glm::dvec2;
 using glm::dvec3;
 using glm::vec2;
 using glm::vec3;
-using sdfcheck::closest_point_on_triangle;
+using reference::closest_point_on_triangle;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSqrt3 = 1.7320508075688772;
@@ -238,7 +238,7 @@ constexpr int kPoints = 4000;
 
 // ---- Sanity of the reference itself -----------------------------------------------------------
 
-TEST_CASE("sdfcheck's closest_point_on_triangle agrees with brute force", "[sdf]") {
+TEST_CASE("the reference closest_point_on_triangle agrees with brute force", "[sdf]") {
     Sampler s(11);
     constexpr int kGrid = 200;
     for (int trial = 0; trial < 40; ++trial) {

@@ -1,10 +1,18 @@
-#include "experiments/sdfcheck/closest_point_on_triangle.h"
+// The closest point of a filled triangle, in double: the per-triangle step of sdfcheck's
+// distances to the references' exact meshes (experiments/sdfcheck/mesh_distance.h), and the
+// truth of tests/marcher/sdf_test.cpp's polyhedra. Header-only, so that the marcher's tests
+// take it without linking a layer above the marcher.
+#pragma once
 
-namespace sdfcheck {
+#include <glm/glm.hpp>
 
-using glm::dvec3;
+namespace reference {
 
-dvec3 closest_point_on_triangle(dvec3 p, dvec3 a, dvec3 b, dvec3 c) {
+// Closest point of the filled triangle abc to p, by Voronoi regions (Ericson, Real-Time
+// Collision Detection, 5.1.5).
+inline glm::dvec3 closest_point_on_triangle(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b,
+                                            glm::dvec3 c) {
+    using glm::dvec3;
     const dvec3 ab = b - a, ac = c - a, ap = p - a;
     const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
     if (d1 <= 0.0 && d2 <= 0.0) return a; // vertex region a
@@ -25,4 +33,4 @@ dvec3 closest_point_on_triangle(dvec3 p, dvec3 a, dvec3 b, dvec3 c) {
     return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-} // namespace sdfcheck
+} // namespace reference
