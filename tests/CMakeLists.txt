@@ -5,6 +5,7 @@
 file(READ support/test_paths.cpp.in test_paths_in)
 string(CONFIGURE "${test_paths_in}" test_paths_src @ONLY)
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT "${test_paths_src}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS support/test_paths.cpp.in)
 add_library(marchlab_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
 target_include_directories(marchlab_test_paths PUBLIC ${PROJECT_SOURCE_DIR})
 
@@ -47,11 +48,10 @@ target_precompile_headers(marchlab_catch_pch PRIVATE <catch2/catch.hpp>)
 # external renderer is missing says so (tests/support/external_program.h) and is reported
 # skipped, not passed. Hidden cases (Catch2 tags [.name], such as the minutes-long
 # "[.certify]" of noise_test.cpp) stay out of CTest, as Catch2 leaves them out of a plain run.
-# marchlab_test(NAME LAYER [EXTERNAL | EXTERNAL_ONLY] SOURCES...): EXTERNAL when the binary
-# also has [external] cases, EXTERNAL_ONLY when it has nothing else (Catch2 warns about an
-# empty test spec).
+# marchlab_test(NAME LAYER [EXTERNAL] SOURCES...): EXTERNAL when the binary has [external]
+# cases (Catch2 warns about an empty test spec otherwise).
 function(marchlab_test name layer)
-  cmake_parse_arguments(arg "EXTERNAL;EXTERNAL_ONLY" "" "" ${ARGN})
+  cmake_parse_arguments(arg "EXTERNAL" "" "" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE marchlab_test_main marchlab_test_paths)
   target_precompile_headers(${name} REUSE_FROM marchlab_catch_pch)
@@ -61,25 +61,21 @@ function(marchlab_test name layer)
     # Under the sanitizers a process start costs 0.65 s where OpenImageIO's 262 libraries are
     # loaded, more than most cases take: one CTest test per source file there (the failing
     # case is named in its output), and no [external] cases at all.
-    if(NOT arg_EXTERNAL_ONLY)
-      foreach(source ${arg_UNPARSED_ARGUMENTS})
-        get_filename_component(file ${source} NAME_WE)
-        add_test(NAME "${name}: ${file}"
-                 COMMAND ${name} --filenames-as-tags "[#${file}]~[.]~[external]"
-                 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-        # Catch2 exits 0 when a spec matches nothing: that is a failure here.
-        set_tests_properties("${name}: ${file}" PROPERTIES LABELS ${layer}
-                             FAIL_REGULAR_EXPRESSION "No tests ran")
-      endforeach()
-    endif()
+    foreach(source ${arg_UNPARSED_ARGUMENTS})
+      get_filename_component(file ${source} NAME_WE)
+      add_test(NAME "${name}: ${file}"
+               COMMAND ${name} --filenames-as-tags "[#${file}]~[.]~[external]"
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      # Catch2 exits 0 when a spec matches nothing: that is a failure here.
+      set_tests_properties("${name}: ${file}" PROPERTIES LABELS ${layer}
+                           FAIL_REGULAR_EXPRESSION "No tests ran")
+    endforeach()
     return()
   endif()
-  if(NOT arg_EXTERNAL_ONLY)
-    catch_discover_tests(${name} TEST_SPEC "~[.]~[external]"
-                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         PROPERTIES LABELS ${layer} ${skip})
-  endif()
-  if(arg_EXTERNAL OR arg_EXTERNAL_ONLY)
+  catch_discover_tests(${name} TEST_SPEC "~[.]~[external]"
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES LABELS ${layer} ${skip})
+  if(arg_EXTERNAL)
     # PROPERTIES cannot carry a list (Catch's script splits it), so the two labels are set by
     # a CTest include file read after the discovered tests.
     catch_discover_tests(${name} TEST_SPEC "[external]~[.]" TEST_LIST ${name}_external
@@ -107,7 +103,8 @@ marchlab_test(image_tests image
   image/image_file_test.cpp)
 target_link_libraries(image_tests PRIVATE marchlab_image_file)
 
-# sdf_test.cpp takes its polyhedra's true distances from sdfcheck's closest-point routine.
+# sdf_test.cpp takes its polyhedra's true distances from reference/common's header-only
+# closest-point routine.
 marchlab_test(marcher_tests marcher
   marcher/sdf_test.cpp
   marcher/csg_test.cpp
@@ -120,7 +117,7 @@ marchlab_test(marcher_tests marcher
   marcher/sdf_procedural_test.cpp
   marcher/cloud_test.cpp
   marcher/bounds_test.cpp)
-target_link_libraries(marcher_tests PRIVATE marchlab_marcher marchlab_sdfcheck)
+target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
 # experiments/validate, the marcher's images for the isosurface checks from marcher/.
@@ -135,7 +132,7 @@ marchlab_test(reference_tests reference EXTERNAL
   reference/render_blender_test.cpp)
 target_link_libraries(reference_tests PRIVATE marchlab_reference marchlab_marcher marchlab_validate)
 
-marchlab_test(render_tests render EXTERNAL_ONLY
+marchlab_test(render_tests render EXTERNAL
   render/convention_test.cpp)
 target_link_libraries(render_tests PRIVATE marchlab_render)
 
@@ -205,9 +202,18 @@ set_tests_properties(validate_four_renderers PROPERTIES LABELS "experiments;exte
 # The minimal build that experiments/gpu/run.sh makes on GPU machines still builds and runs
 # (not in the sanitizer build: it is a build check, not a check of code).
 if(NOT MARCHLAB_SANITIZE)
+  # Beside the build directory when that lies directly in the checkout (build/ gives
+  # build-minimal/, at the depth ccache needs to share compiles: minimal_build_test.sh),
+  # inside it otherwise.
+  get_filename_component(build_parent ${CMAKE_BINARY_DIR} DIRECTORY)
+  if(build_parent STREQUAL PROJECT_SOURCE_DIR)
+    set(minimal_dir ${CMAKE_BINARY_DIR}-minimal)
+  else()
+    set(minimal_dir ${CMAKE_BINARY_DIR}/minimal)
+  endif()
   add_test(NAME minimal_build_runs_speedup
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build_test.sh ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}-minimal)
+                   ${minimal_dir})
   set_tests_properties(minimal_build_runs_speedup PROPERTIES TIMEOUT 600 LABELS house COST 60)
   # A fresh Debian 12 with CUDA 13 configures (the top CMakeLists.txt's minimum says why).
   add_test(NAME configure_with_cuda13_and_cmake_3_25

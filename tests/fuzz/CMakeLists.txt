@@ -26,3 +26,4 @@ add_test(NAME scene_fuzzer_bounded_run
 # Started first (COST): its minute then runs beside the rest of the suite.
 set_tests_properties(scene_fuzzer_bounded_run PROPERTIES DEPENDS scene_fuzzer_corpus_dir TIMEOUT 300
                      COST 100)
+set_tests_properties(scene_fuzzer_corpus_dir scene_fuzzer_bounded_run PROPERTIES LABELS fuzz)

@@ -48,19 +48,15 @@ glm::dvec2 centroid(const image::AovImage& img, int& count) {
     return count ? sum / double(count) : sum;
 }
 
-} // namespace
-
-TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers",
-          "[convention][povray][blender][external]") {
+// Renders the scene with each backend (the first is the one the others' masks are compared
+// with) and checks where the sphere lands.
+void check_lands_where_projected(const std::vector<std::string>& names) {
     const scene::Scene s = scene::parse_scene(kScene, "convention.json");
     const glm::dvec2 expected = project(s, {1.1, 0.9, -0.5});
     // Right of and above the image centre, clear of the edges.
     REQUIRE(expected.x > 58.0);
     REQUIRE(expected.y < 28.0);
 
-    std::vector<std::string> names = {"cpu", "embree"};
-    for (const char* program : {"povray", "blender"})
-        if (test::have_program(program)) names.push_back(program);
     render::Request req;
     req.aovs = true;
     std::vector<image::AovImage> images;
@@ -80,9 +76,24 @@ TEST_CASE("one off-centre sphere lands on the same pixels in all four renderers"
         for (size_t p = 0; p < images[i].pixels(); ++p)
             differ += (images[i].mask[p] > 0.5f) != (images[0].mask[p] > 0.5f);
         CHECK(differ <= 3); // pixel centres on the silhouette may fall either way
-        // The colour is there too: where the marcher sees the sphere, each image is grey.
+        // The colour is there too: where the first renderer sees the sphere, each is grey.
         for (size_t p = 0; p < images[i].pixels(); ++p)
             if (images[0].mask[p] > 0.5f && images[i].mask[p] > 0.5f)
                 CHECK_THAT(images[i].rgb[3 * p], Catch::Matchers::WithinAbs(0.5, 1e-3));
     }
+}
+
+} // namespace
+
+TEST_CASE("one off-centre sphere lands on the same pixels in the marcher and Embree",
+          "[convention]") {
+    check_lands_where_projected({"cpu", "embree"});
+}
+
+TEST_CASE("one off-centre sphere lands on the same pixels in the marcher, POV-Ray and Blender",
+          "[convention][povray][blender][external]") {
+    std::vector<std::string> names = {"cpu"};
+    for (const char* program : {"povray", "blender"})
+        if (test::have_program(program)) names.push_back(program);
+    check_lands_where_projected(names);
 }
