@@ -3,21 +3,30 @@
 
 The layers and what each may include are read from the table in ARCHITECTURE.md (the one
 between the "layers:begin" and "layers:end" markers), so the document and the check cannot
-drift apart. Every `#include "folder/..."` of a C++ or CUDA source under a layer's folder must
-name a folder that the layer's row lists (its own folder always may). A folder that no row
-names is reported too, so a new top-level folder must be placed in the table.
+drift apart. Checked:
+
+- the table itself runs one way: no layer reaches itself through the folders it may include
+  (marcher/ and reference/, which must not include each other, would form such a cycle);
+- every include of a C++ or CUDA source under a layer's folder, in any spelling the compiler
+  accepts with -I at the checkout's root: "folder/x.h", <folder/x.h>, no space after include,
+  and paths with ../ (resolved against the including file);
+- every top-level folder that holds such sources is a layer (tests/ alone is outside the
+  layers, and may include anything), so a new folder must be placed in the table.
 
   check_layers.py ROOT          check the tree at ROOT; exit 1 with one line per violation
-  check_layers.py --self-test   check that a planted upward include is caught
+  check_layers.py --self-test   check that planted violations of each kind are caught
 """
+import os
 import pathlib
 import re
 import sys
 import tempfile
 
-INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]+"([A-Za-z0-9_]+)/[^"]+"', re.MULTILINE)
+INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*([<"])([^">\n]+)[">]', re.MULTILINE)
 ROW = re.compile(r"^\|\s*`([a-z_]+)/`\s*\|(.*)\|\s*$")
-SOURCES = {".h", ".hpp", ".cpp", ".cu", ".cuh", ".in"}
+SOURCES = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".c", ".cc", ".cpp", ".cxx", ".cu",
+           ".cuh", ".in"}
+OUTSIDE = {"tests"}  # may include every layer; nothing includes it
 
 
 def read_layers(root):
@@ -39,56 +48,126 @@ def read_layers(root):
     return layers
 
 
-def violations(root):
-    layers = read_layers(root)
+def table_cycles(layers):
+    """Layers that reach themselves through what they may include (the table must be a DAG)."""
     found = []
-    for layer, allowed in sorted(layers.items()):
-        folder = root / layer
-        if not folder.is_dir():
-            found.append(f"ARCHITECTURE.md: layer {layer}/ does not exist")
-            continue
-        for path in sorted(folder.rglob("*")):
-            if path.suffix not in SOURCES or not path.is_file():
+    for start in sorted(layers):
+        seen, todo = set(), [a for a in layers[start] if a != start]
+        while todo:
+            f = todo.pop()
+            if f == start:
+                found.append(f"ARCHITECTURE.md: {start}/ reaches itself through the folders it "
+                             "may include: the layers must run one way")
+                break
+            if f in seen or f not in layers:
                 continue
+            seen.add(f)
+            todo.extend(a for a in layers[f] if a != f)
+    return found
+
+
+def sources(folder):
+    for dirpath, dirnames, filenames in os.walk(folder):
+        dirnames[:] = sorted(d for d in dirnames if not d.startswith("."))
+        for name in sorted(filenames):
+            path = pathlib.Path(dirpath) / name
+            if path.suffix in SOURCES:
+                yield path
+
+
+def target_folder(root, path, bracket, spelled):
+    """The top-level folder an include names, or None for a header outside the checkout."""
+    beside = path.parent / spelled  # where a quoted include is looked for first
+    if bracket == '"' and (beside.exists() or spelled.startswith((".", ".."))):
+        resolved = beside.resolve()
+    else:
+        resolved = (root / spelled).resolve()
+    try:
+        rel = resolved.relative_to(root.resolve())
+    except ValueError:
+        return None
+    parts = rel.parts
+    if len(parts) < 2:
+        return None
+    if bracket == "<" and not (root / parts[0]).is_dir():
+        return None  # a system header such as <glm/glm.hpp>
+    return parts[0]
+
+
+def violations(root):
+    root = pathlib.Path(root)
+    layers = read_layers(root)
+    found = table_cycles(layers)
+    for layer in sorted(layers):
+        if not (root / layer).is_dir():
+            found.append(f"ARCHITECTURE.md: layer {layer}/ does not exist")
+    for top in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        if top.name in OUTSIDE or top.name.startswith("build") or top.name in layers:
+            continue
+        first = next(sources(top), None)
+        if first is not None:
+            found.append(f"{first.relative_to(root)}: {top.name}/ holds sources but is not a "
+                         "layer in ARCHITECTURE.md")
+    for layer, allowed in sorted(layers.items()):
+        for path in sources(root / layer):
             text = path.read_text(errors="replace")
             for m in INCLUDE.finditer(text):
-                target = m.group(1)
-                if target in allowed:
+                target = target_folder(root, path, m.group(1), m.group(2).strip())
+                if target is None or target in allowed:
                     continue
                 line = text.count("\n", 0, m.start()) + 1
-                rel = path.relative_to(root)
                 if target not in layers:
                     why = f"{target}/ is not a layer in ARCHITECTURE.md"
                 else:
                     why = f"{layer}/ may include only " + ", ".join(
                         f"{a}/" for a in sorted(allowed))
-                found.append(f'{rel}:{line}: includes "{target}/...": {why}')
+                close = '"' if m.group(1) == '"' else ">"
+                found.append(f"{path.relative_to(root)}:{line}: includes {m.group(1)}"
+                             f"{m.group(2).strip()}{close}: {why}")
     return found
 
 
 def self_test():
-    """A planted upward include (marcher/ including render/) and an unknown folder must fail."""
+    """A tree that keeps its layers passes; each kind of violation is then caught."""
     with tempfile.TemporaryDirectory() as tmp:
         root = pathlib.Path(tmp)
-        (root / "ARCHITECTURE.md").write_text(
-            "<!-- layers:begin -->\n| folder | may include |\n| --- | --- |\n"
-            "| `scenes/` | |\n| `marcher/` | `scenes/` |\n| `render/` | `marcher/`, `scenes/` |\n"
-            "<!-- layers:end -->\n")
-        for d in ("scenes", "marcher", "render"):
+        table = ("<!-- layers:begin -->\n| folder | may include |\n| --- | --- |\n"
+                 "| `scenes/` | |\n| `marcher/` | `scenes/` |\n"
+                 "| `render/` | `marcher/`, `scenes/` |\n<!-- layers:end -->\n")
+        (root / "ARCHITECTURE.md").write_text(table)
+        for d in ("scenes", "marcher", "render", "tests"):
             (root / d).mkdir()
-        (root / "render" / "a.cpp").write_text('#include "marcher/b.h"\n#include "scenes/c.h"\n')
+        (root / "render" / "a.cpp").write_text(
+            '#include "marcher/b.h"\n#include <scenes/c.h>\n#include <glm/glm.hpp>\n'
+            '#include "../scenes/c.h"\n')
+        (root / "tests" / "t.cpp").write_text('#include "render/a.h"\n')
         if violations(root):
-            sys.exit("self-test: a tree that keeps its layers was reported")
+            sys.exit("self-test: a tree that keeps its layers was reported:\n  " +
+                     "\n  ".join(violations(root)))
         (root / "marcher" / "b.h").write_text('#pragma once\n\n#include "render/a.h"\n')
+        (root / "marcher" / "c.inl").write_text('#include<render/a.h>\n')
+        (root / "marcher" / "d.cpp").write_text('#include "../render/a.h"\n')
         (root / "scenes" / "c.h").write_text('#include "tools/x.h"\n')
+        (root / "tools").mkdir()
+        (root / "tools" / "x.h").write_text("#pragma once\n")
         found = violations(root)
-        expected = ['marcher/b.h:3: includes "render/...": marcher/ may include only marcher/, '
-                    'scenes/',
-                    'scenes/c.h:1: includes "tools/...": tools/ is not a layer in ARCHITECTURE.md']
+        only = "marcher/ may include only marcher/, scenes/"
+        expected = [
+            "tools/x.h: tools/ holds sources but is not a layer in ARCHITECTURE.md",
+            f"marcher/b.h:3: includes \"render/a.h\": {only}",
+            f"marcher/c.inl:1: includes <render/a.h>: {only}",
+            f"marcher/d.cpp:1: includes \"../render/a.h\": {only}",
+            'scenes/c.h:1: includes "tools/x.h": tools/ is not a layer in ARCHITECTURE.md',
+        ]
         if found != expected:
             sys.exit("self-test: expected\n  " + "\n  ".join(expected) + "\ngot\n  " +
                      "\n  ".join(found))
-    print("check_layers self-test: an upward include and an unknown folder are caught")
+        (root / "ARCHITECTURE.md").write_text(
+            table.replace("| `scenes/` | |", "| `scenes/` | `render/` |"))
+        if not any("scenes/ reaches itself" in v for v in violations(root)):
+            sys.exit("self-test: a table with a cycle was not reported")
+    print("check_layers self-test: upward includes in every spelling, an unknown folder and a "
+          "table that runs both ways are caught")
 
 
 def main():
@@ -102,9 +181,9 @@ def main():
     for v in found:
         print(v)
     if found:
-        sys.exit(f"{len(found)} include(s) against the layers (ARCHITECTURE.md)")
+        sys.exit(f"{len(found)} violation(s) of the layers (ARCHITECTURE.md)")
     print(f"layers: every include of {', '.join(f'{l}/' for l in read_layers(root))} "
-          "runs downward")
+          "runs downward, and the table runs one way")
 
 
 if __name__ == "__main__":
