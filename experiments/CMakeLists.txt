@@ -7,6 +7,10 @@ target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_run_info PUBLIC marchlab_marcher nlohmann_json::nlohmann_json)
 
 add_subdirectory(speedup)
+# The plot script's path, given to the one file that runs it: as a definition on a library it
+# reached every file that links one, and a checkout elsewhere then missed ccache for all of them.
+set_source_files_properties(cli/speedup_command.cpp PROPERTIES COMPILE_DEFINITIONS
+  MARCHLAB_SPEEDUP_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/speedup/speedup_plot.py")
 
 # The minimal build's CLI (CMakeLists.txt): `marchlab speedup` alone.
 if(MARCHLAB_MINIMAL)

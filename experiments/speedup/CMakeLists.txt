@@ -8,5 +8,3 @@ target_link_libraries(marchlab_speedup PUBLIC marchlab_marcher marchlab_run_prog
 if(MARCHLAB_HAVE_CUDA)
   target_link_libraries(marchlab_speedup PUBLIC marchlab_cuda)
 endif()
-target_compile_definitions(marchlab_speedup PUBLIC
-  MARCHLAB_SPEEDUP_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/speedup_plot.py")
