@@ -16,7 +16,8 @@ marcher::Preset MarchOptions::preset_with_overrides() const {
 
 void add_march_options(CLI::App* cmd, MarchOptions& m) {
     cmd->add_option("--preset", m.preset,
-                    "March parameters: precise (eps 1e-5, min step 0, t_max 100, 1000 steps, "
+                    "Compile options and march parameters: precise (eps 1e-5, min step 0, t_max "
+                    "100, 1000 steps, "
                     "normal h 1e-4, omega 1.6, bounds and clipping on) or paper (eps = float "
                     "machine epsilon, "
                     "min step 1e-3, t_max "

@@ -1,8 +1,8 @@
 // The timed runs of the speedup table, straight on the renderers the render command uses
-// (marcher::render_cpu, cuda_backend::render_cuda), so the table needs no image or reference
-// library: the CPU marcher with 1 thread (the paper's serial baseline) or all threads, and the
-// CUDA kernel alone (CUDA events around the launch) for one thread block. Colour only, as the
-// paper timed it.
+// (marcher::render_cpu, cuda_backend::render_cuda), so the table needs no image-file or
+// reference library (the planes are image/'s, which has no dependencies): the CPU marcher with
+// 1 thread (the paper's serial baseline) or all threads, and the CUDA kernel alone (CUDA events
+// around the launch) for one thread block. Colour only, as the paper timed it.
 #pragma once
 
 #include "experiments/speedup/timings.h"

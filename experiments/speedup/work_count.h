@@ -39,8 +39,9 @@ struct Work {
     std::int64_t evaluations() const { return march_evaluations + 6 * hits; }
 };
 
-// Marches every colour ray of the Program's image (its camera and spp) with marcher::march, in
-// parallel, counting evaluations and hits. Cloud materials' texture samples are not counted.
+// Marches every colour ray of the frame that settings give the Program (its camera pose at that
+// size, spp and seed: marcher/frame.h) with marcher::march, in parallel, counting evaluations
+// and hits. Cloud materials' texture samples are not counted.
 Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
                 const marcher::RenderSettings& settings);
 
