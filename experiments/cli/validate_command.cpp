@@ -129,9 +129,10 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
     run.thresholds = a.limits;
     run.renderers = {"marcher"};
     for (const auto& r : a.ordered_references()) run.renderers.push_back(r);
+    const marcher::Preset preset = a.march.preset_with_overrides();
     run.parameters = {{"preset", a.march.preset},
-                      {"march", run_info::to_json(a.march.preset_with_overrides().march)},
-                      {"compile", run_info::to_json(a.march.preset_with_overrides().compile)},
+                      {"march", run_info::to_json(preset.march)},
+                      {"compile", run_info::to_json(preset.compile)},
                       {"spp", 1},
                       {"threads", a.threads},
                       {"references", a.ordered_references()},

@@ -79,11 +79,8 @@ PovRun render_pov(const scene::Scene& s, Geometry g) {
 
 image::AovImage render_marcher(const scene::Scene& s) {
     image::AovImage img(s.image.width, s.image.height, true);
-    image::View v;
-    v.width = img.width, v.height = img.height, v.rgb = img.rgb.data(), v.z = img.z.data();
-    v.normal = img.normal.data(), v.mask = img.mask.data(), v.steps = img.steps.data();
-    v.id = img.id.data();
-    marcher::render_cpu(*marcher::compile(s), marcher::precise_preset().march, s.image, v);
+    marcher::render_cpu(*marcher::compile(s), marcher::precise_preset().march, s.image,
+                        image::view_of(img));
     return img;
 }
 
