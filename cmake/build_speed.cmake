@@ -34,8 +34,3 @@ find_program(MARCHLAB_MOLD mold)
 if(MARCHLAB_MOLD)
   add_link_options(-fuse-ld=mold)
 endif()
-
-# ccache can cache compiles that use clang's precompiled headers only without their timestamp.
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:SHELL:-Xclang -fno-pch-timestamp>")
-endif()

@@ -37,9 +37,16 @@ target_link_libraries(marchlab_test_main PUBLIC Catch2::Catch2)
 # Catch2's single header is most of a test file's compile time: it is parsed once, here, and
 # every test binary reuses that precompiled header (one per binary cost as much as it saved).
 # test_main.cpp must see CATCH_CONFIG_MAIN before the header, so the PCH has its own target.
-add_library(marchlab_catch_pch OBJECT catch_pch.cpp)
-target_link_libraries(marchlab_catch_pch PRIVATE Catch2::Catch2)
-target_precompile_headers(marchlab_catch_pch PRIVATE <catch2/catch.hpp>)
+# GCC only: CMake hands clang the header's absolute path behind -Xclang, which ccache cannot
+# rewrite, so in another clone the header and every test file that uses it missed the cache
+# (35 misses, 105 s of a warm sanitizer build).
+set(MARCHLAB_TEST_PCH OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(MARCHLAB_TEST_PCH ON)
+  add_library(marchlab_catch_pch OBJECT catch_pch.cpp)
+  target_link_libraries(marchlab_catch_pch PRIVATE Catch2::Catch2)
+  target_precompile_headers(marchlab_catch_pch PRIVATE <catch2/catch.hpp>)
+endif()
 
 # One executable per layer, linking that layer (and what its tests use for truth) only; each
 # Catch2 test case becomes one CTest test, labelled with its layer. Cases that run POV-Ray or
@@ -54,7 +61,9 @@ function(marchlab_test name layer)
   cmake_parse_arguments(arg "EXTERNAL" "" "" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE marchlab_test_main marchlab_test_paths)
-  target_precompile_headers(${name} REUSE_FROM marchlab_catch_pch)
+  if(MARCHLAB_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM marchlab_catch_pch)
+  endif()
   add_dependencies(${name} marchlab)
   set(skip SKIP_REGULAR_EXPRESSION "is not installed \\(apt-get install")
   if(MARCHLAB_SANITIZE)
