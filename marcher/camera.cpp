@@ -16,9 +16,8 @@ CameraPose make_camera_pose(glm::vec3 lookfrom, glm::vec3 lookat, glm::vec3 vup,
 
 Camera make_camera(const CameraPose& pose, int width, int height) {
     Camera c;
-    c.origin = pose.origin, c.u = pose.u, c.v = pose.v, c.w = pose.w;
-    c.half_height = pose.half_height;
-    c.half_width = c.half_height * float(width) / float(height);
+    c.pose = pose;
+    c.half_width = pose.half_height * float(width) / float(height);
     c.width = width;
     c.height = height;
     return c;

@@ -24,15 +24,14 @@ struct CameraPose {
 
 // The pose for one image size: the rays of a render (frame.h).
 struct Camera {
-    glm::vec3 origin{0.0f};
-    glm::vec3 u{1.0f, 0.0f, 0.0f}, v{0.0f, 1.0f, 0.0f}, w{0.0f, 0.0f, 1.0f}; // right, up, back
-    float half_width = 1.0f, half_height = 1.0f; // tan(vfov/2) * aspect, tan(vfov/2)
+    CameraPose pose;
+    float half_width = 1.0f; // tan(vfov/2) * aspect
     int width = 1, height = 1;
 
     MARCH_HD Ray ray(float x, float y) const {
         const float sx = (2.0f * x / float(width) - 1.0f) * half_width;
-        const float sy = (1.0f - 2.0f * y / float(height)) * half_height;
-        return {origin, glm::normalize(sx * u + sy * v - w)};
+        const float sy = (1.0f - 2.0f * y / float(height)) * pose.half_height;
+        return {pose.origin, glm::normalize(sx * pose.u + sy * pose.v - pose.w)};
     }
 };
 

@@ -55,9 +55,10 @@ scene::Scene load(const fs::path& file) {
 // The render at the regression size: `width` wide, the height from the scene's aspect, on the
 // CPU with all threads (bit-identical for any count) and the precise preset.
 render::Outcome render_small(const scene::Scene& s, const RegressArgs& a) {
+    const marcher::Preset precise = marcher::precise_preset();
     render::Request req;
-    req.compile = marcher::precise_preset().compile;
-    req.march = marcher::precise_preset().march;
+    req.compile = precise.compile;
+    req.march = precise.march;
     req.aovs = true;
     const double aspect = double(s.image.height) / double(s.image.width);
     req.image = {a.width, std::max(1, int(a.width * aspect + 0.5)), a.spp, s.image.seed};

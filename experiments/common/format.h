@@ -7,10 +7,12 @@
 
 namespace text_file {
 
-// One number through a printf format, as a string: the tables of the reports use it.
-inline std::string fmt(const char* format, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, format, v);
+// Numbers through a printf format, as a string (at most 511 characters): the tables of the
+// reports and sdfcheck's case descriptions use it.
+template <class... T>
+std::string fmt(const char* format, T... args) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, format, args...);
     return buf;
 }
 

@@ -1,20 +1,16 @@
-// printf-style formatting into std::string for sdfcheck's case descriptions and report (a
-// variadic sibling of text_file::fmt in experiments/common/format.h, which takes one number).
+// The formatting of sdfcheck's case descriptions and report: experiments/common/format.h's fmt,
+// and a point as "(x, y, z)".
 #pragma once
+
+#include "experiments/common/format.h"
 
 #include <glm/glm.hpp>
 
-#include <cstdio>
 #include <string>
 
 namespace sdfcheck {
 
-template <class... T>
-std::string fmt(const char* f, T... args) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf, f, args...);
-    return buf;
-}
+using text_file::fmt;
 
 // A point as "(x, y, z)" with %g.
 inline std::string fmt3(glm::dvec3 v) {
