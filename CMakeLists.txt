@@ -121,6 +121,11 @@ add_custom_target(marchlab_build_info_gen
   BYPRODUCTS ${MARCHLAB_BUILD_INFO}
   COMMENT "Recording build provenance")
 
+# Where a build tree's program finds the shipped scenes and golden images
+# (experiments/common/locations.h): a file, not a compile definition, so no object file holds
+# the checkout's path and another clone still hits ccache.
+file(WRITE ${CMAKE_BINARY_DIR}/marchlab_source_dir "${CMAKE_SOURCE_DIR}\n")
+
 # The layers, bottom to top (ARCHITECTURE.md); nothing includes upward (tests/layers/).
 add_subdirectory(scenes)
 add_subdirectory(image)

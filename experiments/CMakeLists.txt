@@ -1,7 +1,8 @@
 # The top layer: the marchlab CLI and its subcommands (validate, sdfcheck, speedup, regress,
 # figures) and the benchmarks, above the render front end (render/). Each experiment writes
 # into results/<name>/.
-add_library(marchlab_run_info STATIC common/run_info.cpp common/text_file.cpp ${MARCHLAB_BUILD_INFO})
+add_library(marchlab_run_info STATIC common/run_info.cpp common/text_file.cpp common/locations.cpp
+  ${MARCHLAB_BUILD_INFO})
 add_dependencies(marchlab_run_info marchlab_build_info_gen)
 target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_run_info PUBLIC marchlab_marcher nlohmann_json::nlohmann_json)
@@ -12,9 +13,17 @@ add_subdirectory(speedup)
 set_source_files_properties(cli/speedup_command.cpp PROPERTIES COMPILE_DEFINITIONS
   MARCHLAB_SPEEDUP_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/speedup/speedup_plot.py")
 
+# What every command line shares: option checks, usage errors, common options.
+set(MARCHLAB_CLI_COMMON cli/usage_error.cpp cli/did_you_mean.cpp cli/option_checks.cpp cli/common_options.cpp)
+
+# --version says whether the CUDA backend is built.
+if(MARCHLAB_HAVE_CUDA)
+  set_source_files_properties(cli/main.cpp PROPERTIES COMPILE_DEFINITIONS MARCHLAB_HAVE_CUDA=1)
+endif()
+
 # The minimal build's CLI (CMakeLists.txt): `marchlab speedup` alone.
 if(MARCHLAB_MINIMAL)
-  add_executable(marchlab cli/main.cpp cli/speedup_command.cpp cli/march_options.cpp)
+  add_executable(marchlab cli/main.cpp cli/speedup_command.cpp cli/march_options.cpp ${MARCHLAB_CLI_COMMON})
   target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}" MARCHLAB_MINIMAL=1)
   target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_run_info CLI11::CLI11)
   set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -37,7 +46,8 @@ add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command
   cli/speedup_command.cpp
   cli/regress_command.cpp
   cli/march_options.cpp
-  cli/progress.cpp)
+  cli/progress.cpp
+  ${MARCHLAB_CLI_COMMON})
 target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marchlab PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck marchlab_run_info
                       CLI11::CLI11)

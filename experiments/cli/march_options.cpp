@@ -1,5 +1,7 @@
 #include "experiments/cli/march_options.h"
 
+#include "experiments/cli/option_checks.h"
+
 marcher::Preset MarchOptions::preset_with_overrides() const {
     marcher::Preset p = preset == "paper" ? marcher::paper_preset() : marcher::precise_preset();
     marcher::MarchParams& mp = p.march;
@@ -22,25 +24,25 @@ void add_march_options(CLI::App* cmd, MarchOptions& m) {
                     "machine epsilon, "
                     "min step 1e-3, t_max "
                     "1000, no practical step cap, normal h 1e-3, omega 1, no bounds or clipping)")
-        ->check(CLI::IsMember({"precise", "paper"}))
+        ->check(cli::one_of({"precise", "paper"}))
         ->capture_default_str();
     cmd->add_option("--eps", m.eps, "Hit threshold: a hit when d < eps (overrides the preset)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive_number());
     cmd->add_option("--min-step", m.min_step, "Smallest step along the ray (overrides the preset)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(cli::non_negative_number());
     cmd->add_option("--t-max", m.t_max, "Largest distance along the ray (overrides the preset)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive_number());
     cmd->add_option("--max-steps", m.max_steps,
                     "Most SDF evaluations per ray (overrides the preset)")
-        ->check(CLI::Range(1, 1 << 30));
+        ->check(cli::int_range(1, 1 << 30));
     cmd->add_option("--normal-h", m.normal_h,
                     "Central-difference step for normals (overrides the preset)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::positive_number());
     cmd->add_option("--omega", m.omega,
                     "Over-relaxation factor in [1, 2): steps of omega d, falling back to plain "
                     "steps where consecutive unbounding spheres stop overlapping (overrides the "
                     "preset; 1 is plain sphere tracing)")
-        ->check(CLI::Range(1.0f, 1.99f));
+        ->check(cli::number_range(1.0, 1.99));
     // Callbacks rather than "!" flags: CLI11 would store false when neither is given.
     cmd->add_flag_callback(
         "--bounds", [&m] { m.bounds = true; },

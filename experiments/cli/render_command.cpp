@@ -1,6 +1,8 @@
 #include "experiments/cli/render_command.h"
 
+#include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
+#include "experiments/cli/option_checks.h"
 #include "experiments/cli/progress.h"
 #include "experiments/common/run_info.h"
 #include "image/image_file.h"
@@ -17,8 +19,7 @@ namespace {
 struct RenderArgs {
     std::string scene;
     std::vector<std::string> outputs;
-    std::optional<int> width, height, spp;
-    std::optional<std::uint32_t> seed;
+    cli::ImageOptions image;
     int threads = 0;
     int tool_timeout_s = 600; // POV-Ray and Blender
     int tile = 16;
@@ -51,11 +52,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         throw CommandError(e.what());
     }
     // The render settings: the scene file's, with the command line's overrides.
-    scene::ImageSettings image = desc.image;
-    if (a.width) image.width = *a.width;
-    if (a.height) image.height = *a.height;
-    if (a.spp) image.spp = *a.spp;
-    if (a.seed) image.seed = *a.seed;
+    const scene::ImageSettings image = a.image.apply(desc.image);
 
     std::atomic<std::int64_t> done{0};
     render::Request req;
@@ -88,7 +85,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     if (result.cancelled || g_cancel.load())
         throw CommandError("interrupted: no output written", 130);
 
-    const int threads = a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency());
+    const int threads = cli::threads_used(a.threads);
     nlohmann::json params = {{"scene", a.scene},  {"width", image.width}, {"height", image.height},
                              {"spp", image.spp},  {"seed", image.seed},   {"backend", a.backend},
                              {"threads", threads}};
@@ -137,23 +134,14 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
     cmd->add_option("-o,--output", args->outputs,
                     "Output file(s): .png (colour) or .exr (all channels); repeat for several")
         ->required();
-    cmd->add_option("--width", args->width, "Image width in pixels (overrides the scene)")
-        ->check(CLI::Range(1, 32768));
-    cmd->add_option("--height", args->height, "Image height in pixels (overrides the scene)")
-        ->check(CLI::Range(1, 32768));
-    cmd->add_option("--spp", args->spp,
-                    "Samples per pixel; 1 = the pixel centre (overrides the scene)")
-        ->check(CLI::Range(1, 65536));
-    cmd->add_option("--seed", args->seed, "Seed of the sample jitter (overrides the scene)");
+    cli::add_image_options(cmd, args->image);
     cmd->add_option("--tool-timeout", args->tool_timeout_s,
                     "Seconds POV-Ray or Blender may run before it is stopped with an error")
-        ->check(CLI::Range(1, 86400))
+        ->check(cli::int_range(1, 86400))
         ->capture_default_str();
-    cmd->add_option("--threads", args->threads, "CPU threads; 0 = all, 1 = the serial baseline")
-        ->check(CLI::Range(0, 4096))
-        ->capture_default_str();
+    cli::add_threads_option(cmd, args->threads);
     cmd->add_option("--tile", args->tile, "Tile side in pixels for parallel rendering")
-        ->check(CLI::Range(1, 4096))
+        ->check(cli::int_range(1, 4096))
         ->capture_default_str();
     cmd->add_option("--backend", args->backend,
                     "Renderer: cpu (the marcher on the CPU), cuda (the marcher on the GPU), auto "
@@ -162,11 +150,11 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
                     "blender (Blender 3.4's Cycles on tessellated meshes, run as the blender "
                     "program); the references render analytic scenes only, march options do not "
                     "apply")
-        ->check(CLI::IsMember({"cpu", "cuda", "auto", "embree", "povray", "blender"}))
+        ->check(cli::one_of({"cpu", "cuda", "auto", "embree", "povray", "blender"}))
         ->capture_default_str();
     cmd->add_option("--block", args->block, "CUDA thread block, WxH (the paper's best: 8x8)")
         ->capture_default_str();
     add_march_options(cmd, args->march);
-    cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
+    cli::add_quiet_flag(cmd, args->quiet, "No progress bar and no summary line");
     cmd->callback([args, inv] { run_render(*args, inv); });
 }

@@ -1,0 +1,114 @@
+#include "experiments/cli/option_checks.h"
+
+#include "experiments/cli/did_you_mean.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace cli {
+namespace {
+
+std::string show(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+std::string join(const std::vector<std::string>& items) {
+    std::string s;
+    for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+    return s;
+}
+
+// The whole of `s` as a finite number, or false.
+bool parse_number(const std::string& s, double& v) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    errno = 0;
+    v = std::strtod(s.c_str(), &end);
+    return *end == '\0' && errno == 0 && std::isfinite(v);
+}
+
+std::string check_member(const std::string& value, const std::vector<std::string>& allowed) {
+    for (const auto& a : allowed)
+        if (value == a) return {};
+    std::string msg = "expected one of " + join(allowed) + ", got '" + value + "'";
+    const std::string near = closest_match(value, allowed);
+    if (!near.empty()) msg += " (did you mean " + near + "?)";
+    return msg;
+}
+
+} // namespace
+
+CLI::Validator int_range(long long lo, long long hi) {
+    const std::string what = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+    return CLI::Validator(
+        [lo, hi, what](std::string& s) -> std::string {
+            char* end = nullptr;
+            errno = 0;
+            const long long v = std::strtoll(s.c_str(), &end, 10);
+            if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
+                return "expected " + what + ", got '" + s + "'";
+            return {};
+        },
+        "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+CLI::Validator number_range(double lo, double hi) {
+    const std::string what = "a number from " + show(lo) + " to " + show(hi);
+    return CLI::Validator(
+        [lo, hi, what](std::string& s) -> std::string {
+            double v = 0;
+            if (!parse_number(s, v) || v < lo || v > hi)
+                return "expected " + what + ", got '" + s + "'";
+            return {};
+        },
+        "NUMBER in [" + show(lo) + ", " + show(hi) + "]");
+}
+
+CLI::Validator positive_number() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            double v = 0;
+            if (!parse_number(s, v) || !(v > 0)) return "expected a number > 0, got '" + s + "'";
+            return {};
+        },
+        "NUMBER > 0");
+}
+
+CLI::Validator non_negative_number() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            double v = 0;
+            if (!parse_number(s, v) || v < 0) return "expected a number >= 0, got '" + s + "'";
+            return {};
+        },
+        "NUMBER >= 0");
+}
+
+CLI::Validator one_of(std::vector<std::string> allowed) {
+    const std::string desc = "one of: " + join(allowed);
+    return CLI::Validator(
+        [allowed](std::string& s) -> std::string { return check_member(s, allowed); }, desc);
+}
+
+CLI::Validator list_of(std::vector<std::string> allowed) {
+    const std::string desc = "comma-separated, each one of: " + join(allowed);
+    return CLI::Validator(
+        [allowed](std::string& s) -> std::string {
+            size_t start = 0;
+            while (true) {
+                const size_t comma = s.find(',', start);
+                const std::string item = s.substr(start, comma - start);
+                const std::string err = check_member(item, allowed);
+                if (!err.empty()) return err;
+                if (comma == std::string::npos) return {};
+                start = comma + 1;
+            }
+        },
+        desc);
+}
+
+} // namespace cli
