@@ -1,6 +1,9 @@
 #include "experiments/cli/speedup_command.h"
 
+#include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
+#include "experiments/cli/option_checks.h"
+#include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
 #include "experiments/common/text_file.h"
 #include "experiments/speedup/gpu_device.h"
@@ -25,8 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SpeedupArgs {
-    std::string scene = "scenes/spheres.json";
-    std::string out = "results/speedup";
+    std::string scene; // the shipped spheres.json when empty
+    std::string out;   // locations::default_out("speedup") when empty
     std::vector<int> sizes = {256, 512, 1024};
     std::vector<std::string> blocks = {"8x8", "16x16", "32x8", "128x1", "256x1"};
     int spp = 8;
@@ -88,10 +91,19 @@ std::vector<std::string> profile_args(const SpeedupArgs& a, const std::vector<st
     return args;
 }
 
-// speedup.png from table.csv, drawn under a temporary name and renamed into place; a failure
-// is a note (and a warning), not an error.
+// speedup.png from table.csv, drawn by the shipped speedup_plot.py (found as
+// experiments/common/locations.h says) under a temporary name and renamed into place; a
+// failure, or no script, is a note (and a warning), not an error.
 void draw_plot(const std::string& csv, const std::string& out, std::vector<std::string>& notes) {
     std::error_code ec;
+    std::string script;
+    try {
+        script = locations::speedup_plot().string();
+    } catch (const locations::NotFound& e) {
+        notes.push_back(std::string("speedup.png not drawn: ") + e.what());
+        std::fprintf(stderr, "marchlab: warning: %s\n", notes.back().c_str());
+        return;
+    }
     const std::string png = (fs::path(out) / "speedup.png").string();
     const std::string tmp_png =
         (fs::path(out) / ("speedup.tmp-" + std::to_string(::getpid()) + ".png")).string();
@@ -100,7 +112,7 @@ void draw_plot(const std::string& csv, const std::string& out, std::vector<std::
     std::string failures;
     bool drawn = false;
     for (const std::string python : {"python3", "/usr/bin/python3"}) {
-        const auto r = reference::run_program({python, MARCHLAB_SPEEDUP_PLOT, csv, tmp_png}, 120);
+        const auto r = reference::run_program({python, script, csv, tmp_png}, 120);
         if (r.status == 0 && fs::exists(tmp_png)) {
             drawn = true;
             break;
@@ -112,8 +124,7 @@ void draw_plot(const std::string& csv, const std::string& out, std::vector<std::
         if (ec) notes.push_back("speedup.png: cannot rename into place (" + ec.message() + ")");
     } else {
         fs::remove(tmp_png, ec);
-        notes.push_back("speedup.png not drawn: " + std::string(MARCHLAB_SPEEDUP_PLOT) +
-                        " failed (" + failures + ")");
+        notes.push_back("speedup.png not drawn: " + script + " failed (" + failures + ")");
         std::fprintf(stderr, "marchlab: warning: %s\n", notes.back().c_str());
     }
 }
@@ -141,12 +152,17 @@ void write_outputs(const speedup::Report& rep, const std::string& out, bool quie
                     no_plot ? "" : "speedup.png,");
 }
 
-void run_speedup(const SpeedupArgs& a, const std::vector<std::string>& march_args,
-                 const Invocation& inv) {
+void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, const Invocation& inv) {
     // Progress reaches a log line by line, so a run stopped by a time limit still shows how far
     // it got.
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     // Every argument is checked before any work, so a bad one writes nothing.
+    try {
+        if (a.scene.empty()) a.scene = locations::shipped_scene("spheres.json", "SCENE").string();
+    } catch (const locations::NotFound& e) {
+        throw CommandError(std::string("speedup: ") + e.what());
+    }
+    if (a.out.empty()) a.out = locations::default_out("speedup").string();
     std::vector<Block> blocks;
     for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
     if (blocks.empty()) throw CommandError("--blocks: at least one block is needed");
@@ -301,40 +317,42 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
                    "thread block against the serial and parallel CPU marcher, branch efficiency "
                    "and occupancy (with ncu), and the FP32 work; writes table.md, table.csv, "
                    "speedup.png and meta.json");
-    cmd->add_option("scene", args->scene, "Scene file (the paper's timing scene by default)")
-        ->capture_default_str();
-    cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+    cmd->add_option("scene", args->scene,
+                    "Scene file (default: the shipped spheres.json, the paper's timing scene)");
+    cmd->add_option("--out", args->out,
+                    "Output directory (default: " + locations::default_out("speedup").string() +
+                        " in the current folder)");
     cmd->add_option("--sizes", args->sizes, "Square image sides in pixels")
         ->delimiter(',')
-        ->check(CLI::Range(1, 16384))
+        ->check(cli::int_range(1, 16384))
         ->capture_default_str();
     cmd->add_option("--blocks", args->blocks, "CUDA thread blocks, WxH (1 to 1024 threads)")
         ->delimiter(',')
         ->capture_default_str();
     cmd->add_option("--spp", args->spp, "Samples per pixel")
-        ->check(CLI::Range(1, 65536))
+        ->check(cli::int_range(1, 65536))
         ->capture_default_str();
     cmd->add_option("--runs", args->runs,
                     "Timed GPU renders per configuration, after 250 ms of warm-up renders (median "
                     "reported)")
-        ->check(CLI::Range(1, 10000))
+        ->check(cli::int_range(1, 10000))
         ->capture_default_str();
     cmd->add_option("--cpu-runs", args->cpu_runs,
                     "Timed CPU renders per resolution and thread count (median reported; 0: no "
                     "CPU timings, GPU rows only)")
-        ->check(CLI::Range(0, 1000))
+        ->check(cli::int_range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--ncu-timeout", args->ncu_timeout, "Seconds allowed for each ncu run")
-        ->check(CLI::Range(1, 3600))
+        ->check(cli::int_range(1, 3600))
         ->capture_default_str();
     cmd->add_option("--ncu-budget", args->ncu_budget,
                     "Seconds for all ncu runs together (0: no limit); configurations after it is "
                     "spent get no ncu metrics, and the table says so")
-        ->check(CLI::Range(0, 86400))
+        ->check(cli::int_range(0, 86400))
         ->capture_default_str();
     cmd->add_flag("--no-ncu", args->no_ncu, "Skip branch efficiency and occupancy (ncu)");
     cmd->add_flag("--no-plot", args->no_plot, "Write no speedup.png (no Python needed)");
     add_march_options(cmd, args->march);
-    cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+    cli::add_quiet_flag(cmd, args->quiet, "No progress lines");
     cmd->callback([args, cmd, inv] { run_speedup(*args, typed_march_options(*cmd), inv); });
 }

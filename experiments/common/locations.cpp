@@ -23,9 +23,11 @@ std::string tried_list(const std::vector<fs::path>& tried) {
     return s;
 }
 
-// The first data root that holds `leaf` (a path relative to it, in either layout); records
-// every folder looked at in `tried`.
-fs::path find(const fs::path& installed_leaf, const fs::path& checkout_leaf,
+enum class Kind { Folder, File };
+
+// The first data root that holds `leaf` (a path relative to it, in either layout) as a `kind`;
+// records every path looked at in `tried`.
+fs::path find(const fs::path& installed_leaf, const fs::path& checkout_leaf, Kind kind,
               std::vector<fs::path>& tried) {
     std::vector<Root> roots;
     if (const char* env = std::getenv("MARCHLAB_DATA_DIR"); env && *env) roots.push_back({env});
@@ -41,21 +43,21 @@ fs::path find(const fs::path& installed_leaf, const fs::path& checkout_leaf,
         const fs::path p = r.path / (r.checkout ? checkout_leaf : installed_leaf);
         tried.push_back(p);
         std::error_code ec;
-        if (fs::is_directory(p, ec)) return p;
+        if (kind == Kind::Folder ? fs::is_directory(p, ec) : fs::is_regular_file(p, ec)) return p;
     }
     return {};
 }
 
-fs::path locate(const fs::path& installed_leaf, const fs::path& checkout_leaf, const char* what,
-                const std::string& option) {
+fs::path locate(const fs::path& installed_leaf, const fs::path& checkout_leaf, Kind kind,
+                const std::string& what, const std::string& option) {
     std::vector<fs::path> tried;
-    fs::path p = find(installed_leaf, checkout_leaf, tried);
+    fs::path p = find(installed_leaf, checkout_leaf, kind, tried);
     if (!p.empty()) return p;
     throw NotFound(std::string("cannot find the shipped ") + what + " (looked in " +
                    (tried.empty() ? std::string("no folder: the program's own path is unknown")
                                   : tried_list(tried)) +
-                   "); give " + option + " DIR, or set MARCHLAB_DATA_DIR to an installed " +
-                   "share/marchlab folder");
+                   "); give " + option + (kind == Kind::Folder ? " DIR" : "") +
+                   ", or set MARCHLAB_DATA_DIR to an installed share/marchlab folder");
 }
 
 } // namespace
@@ -67,15 +69,21 @@ fs::path program_dir() {
 }
 
 fs::path shipped_scenes(const std::string& option) {
-    return locate("scenes", "scenes", "scene files", option);
+    return locate("scenes", "scenes", Kind::Folder, "scene files", option);
 }
 
 fs::path shipped_golden(const std::string& option) {
-    return locate("golden", fs::path("results") / "golden", "golden images", option);
+    return locate("golden", fs::path("results") / "golden", Kind::Folder, "golden images", option);
 }
 
 fs::path shipped_scene(const std::string& name, const std::string& option) {
-    return shipped_scenes(option) / name;
+    const fs::path leaf = fs::path("scenes") / name;
+    return locate(leaf, leaf, Kind::File, "scene file " + name, option);
+}
+
+fs::path speedup_plot(const std::string& option) {
+    return locate("speedup_plot.py", fs::path("experiments") / "speedup" / "speedup_plot.py",
+                  Kind::File, "plot script", option);
 }
 
 fs::path default_out(const std::string& command) {

@@ -281,6 +281,29 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
     }
 }
 
+TEST_CASE("speedup defaults to the shipped timing scene and writes marchlab-out/speedup",
+          "[speedup][cli]") {
+    // Run from a folder with no scenes/ or results/: the scene is found from the program
+    // (this build tree's checkout, experiments/common/locations.h), the output goes below the
+    // current folder, and the plot script is found the same way.
+    test::TempDir dir;
+    const auto r =
+        test::run_command("cd '" + dir.path().string() + "' && env -u MARCHLAB_DATA_DIR " + kBin +
+                          " speedup --sizes 8 --blocks 8x8 --spp 1 --cpu-runs 1 "
+                          "--runs 1 --no-ncu -q");
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    const std::string out = dir.file("marchlab-out/speedup");
+    for (const char* f : {"table.md", "table.csv", "meta.json"})
+        CHECK(std::filesystem::is_regular_file(out + "/" + f));
+    const nlohmann::json meta = nlohmann::json::parse(read(out + "/meta.json"));
+    CHECK(meta["parameters"]["scene"] == kScene);
+    const std::string notes = meta["notes"].dump();
+    CAPTURE(notes);
+    CHECK(notes.find("cannot find the shipped plot script") == std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir.file("results")));
+}
+
 TEST_CASE("speedup refuses bad arguments with one message and writes nothing", "[speedup][cli]") {
     test::TempDir dir;
     const std::string out = dir.file("never");
