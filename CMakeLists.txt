@@ -138,6 +138,8 @@ if(NOT MARCHLAB_MINIMAL)
   add_subdirectory(render)
 endif()
 add_subdirectory(experiments)
+# cmake --install and cpack -G DEB: the program, its shipped data and docs.
+include(cmake/install.cmake)
 
 if(MARCHLAB_TESTS)
   enable_testing()

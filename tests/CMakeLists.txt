@@ -232,6 +232,14 @@ if(NOT MARCHLAB_SANITIZE)
                        LABELS house SKIP_RETURN_CODE 77 COST 10)
 endif()
 
+# cmake --install into a scratch prefix, and the installed program run from another folder
+# (cmake/install.cmake; not in the sanitizer build: it checks the layout, not code).
+if(NOT MARCHLAB_SANITIZE)
+  add_test(NAME install_runs_from_any_folder
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_runs_from_any_folder PROPERTIES LABELS install TIMEOUT 120)
+endif()
+
 # The house rules, which no build changes (so not again in the sanitizer build): every C++
 # source is clang-formatted (.clang-format at the top), and every include runs down the layers
 # of ARCHITECTURE.md (the checker first shows that it catches a planted upward include).
