@@ -8,13 +8,12 @@ target_include_directories(marchlab_run_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_run_info PUBLIC marchlab_marcher nlohmann_json::nlohmann_json)
 
 add_subdirectory(speedup)
-# The plot script's path, given to the one file that runs it: as a definition on a library it
-# reached every file that links one, and a checkout elsewhere then missed ccache for all of them.
-set_source_files_properties(cli/speedup_command.cpp PROPERTIES COMPILE_DEFINITIONS
-  MARCHLAB_SPEEDUP_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/speedup/speedup_plot.py")
-
-# What every command line shares: option checks, usage errors, common options.
-set(MARCHLAB_CLI_COMMON cli/usage_error.cpp cli/did_you_mean.cpp cli/option_checks.cpp cli/common_options.cpp)
+# What every command line shares: option checks, usage errors, common options, the time-left
+# estimate (a library, so that tests/experiments/ reaches it).
+add_library(marchlab_cli_common STATIC cli/usage_error.cpp cli/did_you_mean.cpp cli/option_checks.cpp
+  cli/common_options.cpp cli/eta.cpp)
+target_include_directories(marchlab_cli_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(marchlab_cli_common PUBLIC marchlab_scenes CLI11::CLI11)
 
 # --version says whether the CUDA backend is built.
 if(MARCHLAB_HAVE_CUDA)
@@ -23,9 +22,9 @@ endif()
 
 # The minimal build's CLI (CMakeLists.txt): `marchlab speedup` alone.
 if(MARCHLAB_MINIMAL)
-  add_executable(marchlab cli/main.cpp cli/speedup_command.cpp cli/march_options.cpp ${MARCHLAB_CLI_COMMON})
+  add_executable(marchlab cli/main.cpp cli/speedup_command.cpp cli/march_options.cpp)
   target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}" MARCHLAB_MINIMAL=1)
-  target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_run_info CLI11::CLI11)
+  target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_run_info marchlab_cli_common CLI11::CLI11)
   set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   return()
 endif()
@@ -46,12 +45,11 @@ add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command
   cli/speedup_command.cpp
   cli/regress_command.cpp
   cli/march_options.cpp
-  cli/progress.cpp
-  ${MARCHLAB_CLI_COMMON})
+  cli/progress.cpp)
 target_compile_definitions(marchlab PRIVATE MARCHLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marchlab PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck marchlab_run_info
                       CLI11::CLI11)
-target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_regress)
+target_link_libraries(marchlab PRIVATE marchlab_speedup marchlab_regress marchlab_cli_common)
 set_target_properties(marchlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(MARCHLAB_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

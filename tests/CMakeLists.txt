@@ -147,6 +147,8 @@ target_link_libraries(render_tests PRIVATE marchlab_render)
 
 marchlab_test(experiments_tests experiments
   experiments/compare_test.cpp
+  experiments/cli_common_test.cpp
+  experiments/cli_usage_test.cpp
   experiments/render_command_test.cpp
   experiments/validate_command_test.cpp
   experiments/sdfcheck_test.cpp
@@ -155,7 +157,7 @@ marchlab_test(experiments_tests experiments
   experiments/hardening_test.cpp
   support/render_agreement_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck
-                      marchlab_speedup marchlab_regress marchlab_image_file)
+                      marchlab_speedup marchlab_regress marchlab_image_file marchlab_cli_common)
 
 # The longest cases of the Release build (tests/run.sh prints each one's time) carry a COST,
 # as the long tests below do: CTest starts them first, and the short ones fill the other core.

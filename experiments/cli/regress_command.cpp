@@ -1,6 +1,9 @@
 #include "experiments/cli/regress_command.h"
 
+#include "experiments/cli/common_options.h"
+#include "experiments/cli/option_checks.h"
 #include "experiments/common/format.h"
+#include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
 #include "experiments/common/text_file.h"
 #include "experiments/regress/golden.h"
@@ -23,12 +26,14 @@ namespace fs = std::filesystem;
 namespace {
 
 struct RegressArgs {
-    std::string golden = "results/golden";
-    std::string scenes = "scenes";
-    std::string out = "build/regress";
+    std::string golden; // the shipped golden images when empty
+    std::string scenes; // the shipped scene files when empty
+    std::string out;    // locations::default_out("regress") when empty
     bool update = false;
     int width = 160;
     int spp = 4;
+    int threads = 0; // the images are bit-identical for any count
+    bool quiet = false;
     regress::Thresholds thresholds;
 };
 
@@ -38,7 +43,9 @@ std::vector<fs::path> scene_files(const std::string& dir) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir, ec))
         if (e.path().extension() == ".json") files.push_back(e.path());
-    if (ec) throw CommandError(dir + ": cannot list the scene directory: " + ec.message());
+    if (ec)
+        throw CommandError(dir + ": cannot list the scene directory: " + ec.message() +
+                           " (--scenes names it)");
     if (files.empty()) throw CommandError(dir + ": no scene files (*.json)");
     std::sort(files.begin(), files.end());
     return files;
@@ -60,6 +67,7 @@ render::Outcome render_small(const scene::Scene& s, const RegressArgs& a) {
     req.compile = precise.compile;
     req.march = precise.march;
     req.aovs = true;
+    req.threads = a.threads;
     const double aspect = double(s.image.height) / double(s.image.width);
     req.image = {a.width, std::max(1, int(a.width * aspect + 0.5)), a.spp, s.image.seed};
     return render::render_scene(s, req);
@@ -93,8 +101,9 @@ void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::p
                                       {"file", file.filename().string()},
                                       {"width", r.image.width},
                                       {"height", r.image.height}});
-        std::printf("regress: %s: golden image written (%dx%d, %d spp, %.2f s)\n", name.c_str(),
-                    r.image.width, r.image.height, a.spp, r.seconds);
+        if (!a.quiet)
+            std::printf("regress: %s: golden image written (%dx%d, %d spp, %.2f s)\n", name.c_str(),
+                        r.image.width, r.image.height, a.spp, r.seconds);
     }
     text_file::write_atomically((fs::path(a.golden) / "manifest.json").string(),
                                 manifest.dump(2) + "\n");
@@ -145,7 +154,7 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
         manifest = nlohmann::json::parse(in);
     } catch (const std::exception& e) {
         throw CommandError(manifest_path.string() + ": no golden manifest (" + e.what() +
-                           "); run `marchlab regress --update` first");
+                           "); --golden names the folder, `marchlab regress --update` fills it");
     }
     if (manifest.value("parameters", nlohmann::json()) != parameters(a))
         throw CommandError(manifest_path.string() + ": golden images were made with " +
@@ -175,10 +184,12 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
                                       (fs::path(a.out) / (name + ".diff.png")).string());
             image::write_image(r.image, (fs::path(a.out) / (name + ".exr")).string());
         }
-        std::printf("regress: %s: colour %.3f %% of pixels fail (max %.4f), depth %.3f %% (max "
-                    "rel %.2e): %s\n",
-                    name.c_str(), row.c.color_fail_percent(), row.c.color_max,
-                    row.c.z_fail_percent(), row.c.z_max_relative, row.c.failed ? "FAIL" : "pass");
+        if (!a.quiet || row.c.failed)
+            std::printf("regress: %s: colour %.3f %% of pixels fail (max %.4f), depth %.3f %% "
+                        "(max rel %.2e): %s\n",
+                        name.c_str(), row.c.color_fail_percent(), row.c.color_max,
+                        row.c.z_fail_percent(), row.c.z_max_relative,
+                        row.c.failed ? "FAIL" : "pass");
         rows.push_back(row);
     }
     nlohmann::json js = {{"command", run_info::command_line(inv.argc, inv.argv)},
@@ -200,6 +211,9 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
         throw CommandError("regression in " + list + " (difference images and summary in " + a.out +
                            ")");
     }
+    if (!a.quiet)
+        std::printf("regress: all %zu scenes pass; summary in %s/summary.md\n", rows.size(),
+                    a.out.c_str());
 }
 
 } // namespace
@@ -208,31 +222,43 @@ void add_regress_command(CLI::App& app, const Invocation& inv) {
     auto args = std::make_shared<RegressArgs>();
     CLI::App* cmd = app.add_subcommand(
         "regress", "Compare renders of every scene with the golden images (or --update them)");
-    cmd->add_option("--golden", args->golden, "Golden images and manifest")->capture_default_str();
-    cmd->add_option("--scenes", args->scenes, "Directory of scene files (*.json)")
-        ->capture_default_str();
-    cmd->add_option("--out", args->out, "Where the summary and difference images go")
-        ->capture_default_str();
+    cmd->add_option("--golden", args->golden,
+                    "Golden images and manifest (default: the shipped ones, results/golden/ in a "
+                    "checkout)");
+    cmd->add_option("--scenes", args->scenes,
+                    "Directory of scene files, *.json (default: the shipped scenes/)");
+    cmd->add_option("--out", args->out,
+                    "Where the summary and difference images go (default: marchlab-out/regress)");
     cmd->add_flag("--update", args->update, "Rewrite the golden images instead of comparing");
-    cmd->add_option("--width", args->width, "Width of the renders (height from each scene)")
-        ->check(CLI::Range(8, 4096))
+    cmd->add_option("--width", args->width,
+                    "Width of the renders (the height follows each scene's aspect ratio)")
+        ->check(cli::int_range(8, 4096))
         ->capture_default_str();
     cmd->add_option("--spp", args->spp, "Samples per pixel")
-        ->check(CLI::Range(1, 1024))
+        ->check(cli::int_range(1, 1024))
         ->capture_default_str();
     cmd->add_option("--color-threshold", args->thresholds.color_threshold,
                     "A pixel fails when a colour channel differs by more than this")
-        ->check(CLI::PositiveNumber)
+        ->check(cli::positive_number())
         ->capture_default_str();
     cmd->add_option("--z-relative", args->thresholds.z_relative,
                     "A pixel fails when its depth differs by more than this, relatively")
-        ->check(CLI::PositiveNumber)
+        ->check(cli::positive_number())
         ->capture_default_str();
     cmd->add_option("--fail-percent", args->thresholds.fail_percent,
                     "An image fails when more than this % of its pixels fail")
-        ->check(CLI::Range(0.0f, 100.0f))
+        ->check(cli::number_range(0, 100))
         ->capture_default_str();
+    cli::add_threads_option(cmd, args->threads);
+    cli::add_quiet_flag(cmd, args->quiet, "Print failing scenes only");
     cmd->callback([args, inv] {
+        try {
+            if (args->scenes.empty()) args->scenes = locations::shipped_scenes().string();
+            if (args->golden.empty()) args->golden = locations::shipped_golden().string();
+        } catch (const locations::NotFound& e) {
+            throw CommandError(std::string("regress: ") + e.what());
+        }
+        if (args->out.empty()) args->out = locations::default_out("regress").string();
         const auto files = scene_files(args->scenes);
         try {
             if (args->update)

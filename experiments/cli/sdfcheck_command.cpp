@@ -1,9 +1,11 @@
 #include "experiments/cli/sdfcheck_command.h"
 
-#include "experiments/common/text_file.h"
-
+#include "experiments/cli/common_options.h"
+#include "experiments/cli/option_checks.h"
 #include "experiments/common/format.h"
+#include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
+#include "experiments/common/text_file.h"
 #include "experiments/sdfcheck/report.h"
 #include "experiments/sdfcheck/sdfcheck.h"
 
@@ -12,15 +14,22 @@
 #include <filesystem>
 #include <memory>
 
+#include <tbb/global_control.h>
+
 namespace {
 
 struct SdfcheckArgs {
     sdfcheck::Options options;
-    std::string out = "results/sdfcheck.md";
+    std::string out; // marchlab-out/sdfcheck.md when empty
+    int threads = 0;
     bool quiet = false;
 };
 
-void run_sdfcheck(const SdfcheckArgs& a, const Invocation& inv) {
+void run_sdfcheck(SdfcheckArgs a, const Invocation& inv) {
+    if (a.out.empty())
+        a.out = (locations::default_out("sdfcheck").parent_path() / "sdfcheck.md").string();
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                size_t(cli::threads_used(a.threads)));
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<sdfcheck::Result> results = sdfcheck::run_all(a.options);
     sdfcheck::Provenance prov;
@@ -54,6 +63,7 @@ void run_sdfcheck(const SdfcheckArgs& a, const Invocation& inv) {
         throw CommandError("over-estimating distance function(s) documented exact or bound: " +
                            list + " (details in " + a.out + ")");
     }
+    if (!a.quiet) std::printf("sdfcheck: report in %s\n", a.out.c_str());
 }
 
 } // namespace
@@ -68,16 +78,18 @@ void add_sdfcheck_command(CLI::App& app, const Invocation& inv) {
         "or bound over-estimates (the Perlin sphere and the Mandelbulb have no true distance "
         "to compare with)");
     cmd->add_option("--samples", args->options.samples, "Points per function")
-        ->check(CLI::Range(1, 10000000))
+        ->check(cli::int_range(1, 10000000))
         ->capture_default_str();
     cmd->add_option("--seed", args->options.seed, "Seed of the sample points")
+        ->check(cli::int_range(0, 9223372036854775807LL))
         ->capture_default_str();
     cmd->add_option("--shell", args->options.shell,
                     "Half thickness of the shell of points about each surface")
-        ->check(CLI::PositiveNumber)
+        ->check(cli::positive_number())
         ->capture_default_str();
-    cmd->add_option("--out", args->out, "Markdown report (written atomically)")
-        ->capture_default_str();
-    cmd->add_flag("-q,--quiet", args->quiet, "No per-function lines");
+    cmd->add_option("--out", args->out,
+                    "Markdown report, written atomically (default: marchlab-out/sdfcheck.md)");
+    cli::add_threads_option(cmd, args->threads);
+    cli::add_quiet_flag(cmd, args->quiet, "No per-function lines");
     cmd->callback([args, inv] { run_sdfcheck(*args, inv); });
 }
