@@ -51,12 +51,23 @@ std::vector<fs::path> scene_files(const std::string& dir) {
     return files;
 }
 
-scene::Scene load(const fs::path& file) {
-    try {
-        return scene::load_scene(file.string());
-    } catch (const scene::SceneError& e) {
-        throw CommandError(e.what());
+// One scene file, loaded.
+struct SceneFile {
+    fs::path file;
+    scene::Scene scene;
+};
+
+// Every file loaded before anything is rendered or written: a bad one leaves no output.
+std::vector<SceneFile> load_all(const std::vector<fs::path>& files) {
+    std::vector<SceneFile> scenes;
+    for (const auto& file : files) {
+        try {
+            scenes.push_back({file, scene::load_scene(file.string())});
+        } catch (const scene::SceneError& e) {
+            throw CommandError(e.what());
+        }
     }
+    return scenes;
 }
 
 // The render at the regression size: `width` wide, the height from the scene's aspect, on the
@@ -82,7 +93,7 @@ nlohmann::json parameters(const RegressArgs& a) {
             {"compile", run_info::to_json(marcher::precise_preset().compile)}};
 }
 
-void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::path>& files) {
+void update(const RegressArgs& a, const Invocation& inv, const std::vector<SceneFile>& files) {
     fs::create_directories(a.golden);
     nlohmann::json manifest = {{"command", run_info::command_line(inv.argc, inv.argv)},
                                {"build", run_info::build_json()},
@@ -90,8 +101,8 @@ void update(const RegressArgs& a, const Invocation& inv, const std::vector<fs::p
                                {"date", run_info::utc_now()},
                                {"parameters", parameters(a)},
                                {"scenes", nlohmann::json::array()}};
-    for (const auto& file : files) {
-        const render::Outcome r = render_small(load(file), a);
+    for (const auto& [file, scene] : files) {
+        const render::Outcome r = render_small(scene, a);
         const std::string name = file.stem().string();
         image::write_image(r.image, (fs::path(a.golden) / (name + ".exr")).string(),
                            {{"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
@@ -145,7 +156,7 @@ std::string summary_markdown(const RegressArgs& a, const Invocation& inv,
     return md.str();
 }
 
-void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::path>& files) {
+void check(const RegressArgs& a, const Invocation& inv, const std::vector<SceneFile>& files) {
     const fs::path manifest_path = fs::path(a.golden) / "manifest.json";
     nlohmann::json manifest;
     try {
@@ -169,14 +180,14 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<fs::pa
     fs::create_directories(a.out);
     std::vector<Row> rows;
     std::vector<std::string> failed;
-    for (const auto& file : files) {
+    for (const auto& [file, scene] : files) {
         const std::string name = file.stem().string();
         const fs::path golden_path = fs::path(a.golden) / (name + ".exr");
         if (!fs::exists(golden_path))
             throw CommandError(golden_path.string() + ": no golden image for " + file.string() +
                                "; run `marchlab regress --update` after adding a scene");
         const image::AovImage golden = image::read_image(golden_path.string());
-        const render::Outcome r = render_small(load(file), a);
+        const render::Outcome r = render_small(scene, a);
         Row row{name, regress::compare(golden, r.image, a.thresholds)};
         if (row.c.failed) {
             failed.push_back(name);
@@ -259,7 +270,7 @@ void add_regress_command(CLI::App& app, const Invocation& inv) {
             throw CommandError(std::string("regress: ") + e.what());
         }
         if (args->out.empty()) args->out = locations::default_out("regress").string();
-        const auto files = scene_files(args->scenes);
+        const auto files = load_all(scene_files(args->scenes));
         try {
             if (args->update)
                 update(*args, inv, files);
