@@ -27,6 +27,9 @@ nlohmann::json Comparison::to_json() const {
             {"only_a", only_a},
             {"only_b", only_b},
             {"common_hits", both},
+            {"different_surface", different_surface},
+            {"different_surface_percent", different_surface_percent()},
+            {"same_surface_hits", same_surface()},
             {"mask_disagreement_percent", mask_disagreement_percent()},
             {"extent", extent},
             {"dz", j(dz)},
@@ -62,6 +65,10 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         }
         if (!ha) continue;
         ++c.both;
+        if (std::lround(a.id[i]) != std::lround(b.id[i])) { // both hit, not the same thing
+            ++c.different_surface;
+            continue;
+        }
         const double d = std::abs(double(a.z[i]) - double(b.z[i]));
         dz.push_back(d);
         rel.push_back(d / extent);
@@ -79,7 +86,8 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
     }
     c.dz = spread(dz), c.dz_relative = spread(rel), c.normal_deg = spread(ang);
     if (!b_depth_bound.empty()) {
-        c.within_bound_percent = c.both ? 100.0 * double(within) / double(c.both) : 100.0;
+        c.within_bound_percent =
+            c.same_surface() ? 100.0 * double(within) / double(c.same_surface()) : 100.0;
         c.bound_relative = spread(bound);
         c.tessellation_relative = spread(tess);
     }
@@ -145,6 +153,12 @@ void grow(const scene::Node& n, const reference::SimilarityD& parent, glm::dvec3
 }
 
 } // namespace
+
+const char* const kExtentDefinition =
+    "the diagonal of the world-space axis-aligned box around every bounded leaf of the scene "
+    "(each leaf's local box through its transforms; every CSG operand counts, a difference's "
+    "subtracted ones too); unbounded surfaces (planes, infinite cylinders) are left out, and a "
+    "scene with no bounded leaf has extent 1";
 
 double scene_extent(const scene::Scene& s) {
     glm::dvec3 lo(0.0), hi(0.0);

@@ -1,7 +1,13 @@
 // Per-pixel comparison of two renders of one scene (each with AOVs, pixel-centre rays): where
-// only one hits, how far apart their depths and normals are where both hit, and colour PSNR.
-// When b is a tessellated renderer (Blender), also how many common hits lie within the depth
-// error its tessellation explains.
+// only one hits, where both hit but different top-level surfaces (the id AOV), how far apart
+// their depths and normals are where both hit the same surface, and colour PSNR. When b is a
+// tessellated renderer (Blender), also how many of those hits lie within the depth error its
+// tessellation explains.
+//
+// A pixel where a hits the table and b the floor behind it is a disagreement about what the
+// ray meets, as a one-sided hit is, not a depth error of either surface: counted apart
+// (different_surface) and left out of dz, normal_deg and the bound, so that one lost table top
+// neither hides in the mask (both hit) nor swamps the depth statistics of every other pixel.
 #pragma once
 
 #include "image/aov_image.h"
@@ -24,20 +30,24 @@ Spread spread(std::vector<double> values);
 struct Comparison {
     long long pixels = 0;
     long long only_a = 0, only_b = 0; // pixels where only one renderer hits
-    long long both = 0;               // common hits
+    long long both = 0;               // common hits, whichever surfaces
+    long long different_surface = 0;  // common hits on different top-level surfaces (ids)
     double extent = 1.0;              // the scene's size, for relative depth errors
-    Spread dz;                        // |Z_a - Z_b| over common hits
-    Spread dz_relative;               // dz / extent
-    Spread normal_deg;                // angle between the normals over common hits, degrees
-    double psnr = 0.0;                // colour, over all pixels, in dB (OpenImageIO's)
-    // b tessellated: % of common hits with |dZ| within b's depth bound, that bound / extent,
-    // and the part of it that tessellation alone explains / extent.
+    // The rest over common hits on the same surface (both - different_surface):
+    Spread dz;          // |Z_a - Z_b|
+    Spread dz_relative; // dz / extent
+    Spread normal_deg;  // angle between the normals, degrees
+    double psnr = 0.0;  // colour, over all pixels, in dB (OpenImageIO's)
+    // b tessellated: % of same-surface hits with |dZ| within b's depth bound, that bound /
+    // extent, and the part of it that tessellation alone explains / extent.
     std::optional<double> within_bound_percent;
     Spread bound_relative, tessellation_relative;
 
-    double mask_disagreement_percent() const {
-        return pixels ? 100.0 * double(only_a + only_b) / double(pixels) : 0.0;
-    }
+    long long same_surface() const { return both - different_surface; }
+    // Of all pixels, as the mask disagreement.
+    double mask_disagreement_percent() const { return percent(only_a + only_b); }
+    double different_surface_percent() const { return percent(different_surface); }
+    double percent(long long n) const { return pixels ? 100.0 * double(n) / double(pixels) : 0.0; }
     nlohmann::json to_json() const;
 };
 
@@ -48,8 +58,14 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
                    const std::vector<float>& b_depth_bound = {},
                    const std::vector<float>& b_tessellation_bound = {});
 
-// The scene's size: the diagonal of the world bounding box of its bounded primitives (planes
-// and infinite cylinders left out); 1 when it has none.
+// The scene's size, which relative depth errors are divided by: the diagonal of the world-space
+// axis-aligned box around every bounded leaf of every surface (each leaf's local box, through
+// its transforms, corner by corner). Every CSG operand counts, a difference's subtracted ones
+// too, and smooth blends' growth is ignored. Unbounded leaves (planes, infinite cylinders) are
+// left out; 1 when the scene has no bounded leaf.
 double scene_extent(const scene::Scene& s);
+
+// That definition in one sentence, for reports.
+extern const char* const kExtentDefinition;
 
 } // namespace validate

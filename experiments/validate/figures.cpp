@@ -24,6 +24,11 @@ void text(OIIO::ImageBuf& dst, int x, int y, const std::string& s, int size = 16
     OIIO::ImageBufAlgo::render_text(dst, x, y, s, size, kFont, white);
 }
 
+// Both hit the same top-level surface at pixel i (compare.h's different_surface).
+bool same_surface(const image::AovImage& a, const image::AovImage& b, size_t i) {
+    return std::lround(a.id[i]) == std::lround(b.id[i]);
+}
+
 // Maps values in [0, 1] (a 1-channel image) through the colour map.
 OIIO::ImageBuf inferno(const OIIO::ImageBuf& unit) {
     return OIIO::ImageBufAlgo::color_map(unit, 0, "inferno");
@@ -53,14 +58,16 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
         for (int x = 0; x < w; ++x) {
             const size_t i = size_t(y) * size_t(w) + size_t(x);
             const bool ha = a.mask[i] > 0.5f, hb = b.mask[i] > 0.5f;
-            if (ha && hb) continue;
-            const float cyan[3] = {0.0f, 1.0f, 1.0f}, grey[3] = {0.3f, 0.3f, 0.3f};
-            map.setpixel(x, y, ha != hb ? cyan : grey);
+            const bool same = ha && hb && same_surface(a, b, i);
+            if (same) continue;
+            const float cyan[3] = {0.0f, 1.0f, 1.0f}, magenta[3] = {1.0f, 0.0f, 1.0f},
+                        grey[3] = {0.3f, 0.3f, 0.3f};
+            map.setpixel(x, y, ha != hb ? cyan : ha ? magenta : grey);
         }
     }
 
     // The colour bar: a gradient strip with one label per decade.
-    const int bar_h = 14, label_h = 40, margin = 20;
+    const int bar_h = 14, label_h = 58, margin = 20;
     OIIO::ImageBuf out = blank(w, h + bar_h + label_h);
     OIIO::ImageBufAlgo::paste(out, 0, 0, 0, 0, map);
     const int bw = std::max(1, w - 2 * margin);
@@ -76,6 +83,7 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
         text(out, std::max(0, x - 12), h + bar_h + 22, "1e" + std::to_string(e), 12);
     }
     text(out, margin, h + bar_h + 38, "|dZ|, scene units; cyan: one-sided hit", 12);
+    text(out, margin, h + bar_h + 54, "magenta: both hit, different surfaces", 12);
     return out;
 }
 
@@ -85,9 +93,14 @@ OIIO::ImageBuf mask_map(const image::AovImage& a, const image::AovImage& b) {
         for (int x = 0; x < a.width; ++x) {
             const size_t i = size_t(y) * size_t(a.width) + size_t(x);
             const bool ha = a.mask[i] > 0.5f, hb = b.mask[i] > 0.5f;
-            const float both[3] = {0.6f, 0.6f, 0.6f}, only_a[3] = {1, 0.15f, 0.1f},
-                        only_b[3] = {0.1f, 0.3f, 1}, none[3] = {0, 0, 0};
-            m.setpixel(x, y, ha && hb ? both : ha ? only_a : hb ? only_b : none);
+            const float both[3] = {0.6f, 0.6f, 0.6f}, other[3] = {1, 0.85f, 0.1f},
+                        only_a[3] = {1, 0.15f, 0.1f}, only_b[3] = {0.1f, 0.3f, 1},
+                        none[3] = {0, 0, 0};
+            m.setpixel(x, y,
+                       ha && hb ? (same_surface(a, b, i) ? both : other)
+                       : ha     ? only_a
+                       : hb     ? only_b
+                                : none);
         }
     }
     return m;

@@ -13,12 +13,13 @@
 namespace validate {
 
 // log10 |Z_a - Z_b| over common hits, mapped through "inferno" from 10^lo_exp (black) to
-// 10^hi_exp (yellow); pixels where only one renderer hits are cyan, common misses grey. A
-// colour bar with labelled decades sits below the map.
+// 10^hi_exp (yellow); pixels where only one renderer hits are cyan, where both hit different
+// surfaces magenta, common misses grey. A colour bar with labelled decades sits below the map.
 OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, int lo_exp = -8,
                           int hi_exp = -2);
 
-// Grey where both hit, red where only a hits, blue where only b hits, black where neither.
+// Grey where both hit the same surface, yellow where both hit different surfaces (ids), red
+// where only a hits, blue where only b hits, black where neither.
 OIIO::ImageBuf mask_map(const image::AovImage& a, const image::AovImage& b);
 
 // The colour of `img` as an image.
