@@ -1,9 +1,14 @@
 #include "experiments/cli/validate_command.h"
 
+#include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
+#include "experiments/cli/option_checks.h"
+#include "experiments/cli/usage_error.h"
 #include "experiments/common/format.h"
+#include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
 #include "experiments/validate/figures.h"
+#include "experiments/validate/references.h"
 #include "experiments/validate/report.h"
 #include "render/backend.h"
 #include "scenes/loader.h"
@@ -13,50 +18,83 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace {
 
-// The references in a fixed order (exact ones first, tessellated Blender last), with the
-// captions of the contact sheet.
-const std::vector<std::pair<std::string, std::string>> kReferences = {
-    {"embree", "Embree (exact)"}, {"povray", "POV-Ray (exact)"}, {"blender", "Blender (meshes)"}};
+namespace fs = std::filesystem;
 
 struct ValidateArgs {
     std::vector<std::string> scenes;
-    std::string out = "results/validation";
-    std::optional<int> width, height;
+    std::string out; // locations::default_out("validate") when empty
+    cli::ImageOptions image;
     int threads = 0;
     int tool_timeout_s = 600;                         // POV-Ray and Blender
     std::vector<std::string> references = {"embree"}; // the renderers that judge the marcher
     MarchOptions march;
     validate::Thresholds limits;
+    bool floors = false;
     bool quiet = false;
 
+    // The references asked for, in the run's order (validate::reference_names()).
     std::vector<std::string> ordered_references() const {
         std::vector<std::string> r;
-        for (const auto& [name, caption] : kReferences)
+        for (const auto& name : validate::reference_names())
             if (std::find(references.begin(), references.end(), name) != references.end())
                 r.push_back(name);
         return r;
     }
 };
 
-validate::SceneResult validate_scene(const std::string& path, const ValidateArgs& a,
-                                     const std::string& dir) {
-    scene::Scene s;
-    try {
-        s = scene::load_scene(path);
-    } catch (const scene::SceneError& e) {
-        throw CommandError(e.what());
+// An image of the report, to be written once every scene is done.
+struct NamedImage {
+    std::string file; // inside the output folder
+    OIIO::ImageBuf image;
+};
+
+// "; --references povray can judge it (isosurface)": the references that take a scene that
+// `refused` will not, each with how it would render it.
+std::string who_can_judge(const scene::Scene& s, const std::string& refused) {
+    std::vector<std::string> able;
+    for (const auto& name : validate::reference_names())
+        if (name != refused && !validate::refusal(s, name)) able.push_back(name);
+    if (able.empty()) return "; no reference can judge it (the marcher alone renders it)";
+    if (able.size() == 1)
+        return "; --references " + able[0] + " can judge it (" + validate::method(s, able[0]) + ")";
+    std::vector<std::string> each;
+    for (const auto& name : able)
+        each.push_back("--references " + name + " (" + validate::method(s, name) + ")");
+    return "; " + text_file::join(each, " or ") + " can judge it";
+}
+
+// Every scene loaded, and every reference asked whether it takes each, before anything is
+// rendered or written: a bad or refused scene costs no render and leaves no folder.
+std::vector<scene::Scene> load_scenes(const ValidateArgs& a) {
+    std::vector<scene::Scene> scenes;
+    for (const auto& path : a.scenes) {
+        try {
+            scenes.push_back(scene::load_scene(path));
+        } catch (const scene::SceneError& e) {
+            throw CommandError(e.what());
+        }
+        const scene::Scene& s = scenes.back();
+        for (const auto& ref : a.ordered_references())
+            if (const auto why = validate::refusal(s, ref))
+                throw CommandError("validate: " + path + ": " + ref + " cannot render " + *why +
+                                   who_can_judge(s, ref));
     }
-    scene::ImageSettings image = s.image;
-    if (a.width) image.width = *a.width;
-    if (a.height) image.height = *a.height;
+    return scenes;
+}
+
+validate::SceneResult validate_scene(const std::string& path, const scene::Scene& s,
+                                     const ValidateArgs& a, const marcher::Preset& preset,
+                                     const validate::Thresholds& limits,
+                                     std::vector<NamedImage>& images) {
+    scene::ImageSettings image = a.image.apply(s.image);
     image.spp = 1; // pixel centres: the same rays in every renderer
 
     render::Request req;
     req.image = image;
-    const marcher::Preset preset = a.march.preset_with_overrides();
     req.compile = preset.compile;
     req.march = preset.march;
     req.threads = a.threads;
@@ -72,25 +110,28 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
             req.backend = name == "marcher" ? render::Backend::Cpu : render::parse_backend(name);
             out.push_back(render::render_scene(s, req));
         }
-    } catch (const render::Unsupported& e) {
-        throw CommandError(e.what());
+    } catch (const render::Unsupported& e) { // a program missing, failing or timing out
+        throw CommandError(std::string("validate: ") + e.what());
     }
 
     validate::SceneResult r;
     r.scene = path;
-    r.name = std::filesystem::path(path).stem().string();
+    r.name = fs::path(path).stem().string();
     r.width = image.width, r.height = image.height;
     r.mean_steps = out[0].mean_steps;
-    const double extent = validate::scene_extent(s);
+    r.extent = validate::scene_extent(s);
+    r.methods = {a.march.preset + " preset"};
+    for (const auto& ref : refs) r.methods.push_back(validate::method(s, ref));
+    r.isosurfaces = validate::povray_isosurfaces(s);
     for (size_t i = 0; i < out.size(); ++i) {
         r.seconds.push_back(out[i].seconds);
         for (size_t j = i + 1; j < out.size(); ++j) {
-            validate::PairResult p{names[i],
-                                   names[j],
-                                   validate::compare(out[i].image, out[j].image, extent,
-                                                     out[j].depth_bound, out[j].tessellation_bound),
-                                   {}};
-            p.failures = a.limits.failures(p.cmp);
+            validate::PairResult p;
+            p.a = names[i], p.b = names[j];
+            p.cmp = validate::compare(out[i].image, out[j].image, r.extent, out[j].depth_bound,
+                                      out[j].tessellation_bound);
+            p.judged = limits.judges(p.cmp);
+            p.failures = limits.failures(p.cmp);
             r.pairs.push_back(std::move(p));
         }
     }
@@ -102,55 +143,93 @@ validate::SceneResult validate_scene(const std::string& path, const ValidateArgs
                              error_captions = {"mask: marcher / " + names[1]};
     for (size_t i = 0; i < out.size(); ++i) colours.push_back(validate::colour(out[i].image));
     for (size_t i = 1; i < out.size(); ++i) {
-        for (const auto& [name, caption] : kReferences)
-            if (name == names[i]) captions.push_back(caption);
+        captions.push_back(validate::caption(s, names[i]));
         errors.push_back(validate::dz_heatmap(out[0].image, out[i].image));
         error_captions.push_back("|dZ| marcher / " + names[i]);
-        validate::write_png(validate::mask_map(out[0].image, out[i].image),
-                            dir + "/" + r.name + "_mask_" + names[i] + ".png");
+        images.push_back({r.name + "_mask_" + names[i] + ".png",
+                          validate::mask_map(out[0].image, out[i].image)});
     }
-    validate::write_png(validate::stack({validate::contact_sheet(colours, captions),
-                                         validate::contact_sheet(errors, error_captions)}),
-                        dir + "/" + r.name + "_sheet.png");
+    images.push_back({r.name + "_sheet.png",
+                      validate::stack({validate::contact_sheet(colours, captions),
+                                       validate::contact_sheet(errors, error_captions)})});
     return r;
 }
 
-void run_validate(const ValidateArgs& a, const Invocation& inv) {
+// Creates `dir` and writes the images and the report into it. On an error, removes what this
+// run created (the folders it made, with everything in them; the files it added to a folder
+// that was there), never what was there before, and throws CommandError.
+void write_outputs(const std::string& dir, const std::vector<NamedImage>& images,
+                   const validate::Run& run) {
     std::error_code ec;
-    std::filesystem::create_directories(a.out, ec);
-    if (!std::filesystem::is_directory(a.out))
-        throw CommandError(a.out + ": cannot create the output directory");
+    fs::path created; // the topmost folder this run makes
+    for (fs::path p = fs::absolute(dir, ec).lexically_normal(); !p.empty() && !fs::exists(p, ec);
+         p = p.parent_path()) {
+        created = p;
+        if (p == p.parent_path()) break;
+    }
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir)) throw CommandError(dir + ": cannot create the output directory");
+    std::vector<fs::path> added;
+    const auto note = [&](const fs::path& p) {
+        if (created.empty() && !fs::exists(p, ec)) added.push_back(p);
+    };
+    try {
+        for (const auto& [file, image] : images) {
+            note(fs::path(dir) / file);
+            validate::write_png(image, dir + "/" + file);
+        }
+        note(fs::path(dir) / "summary.md");
+        note(fs::path(dir) / "summary.json");
+        validate::write_report(run, dir);
+    } catch (const std::exception& e) {
+        if (!created.empty()) fs::remove_all(created, ec);
+        for (const auto& p : added) fs::remove(p, ec);
+        throw CommandError(e.what());
+    }
+}
 
-    if (a.ordered_references().empty()) throw CommandError("validate: --references names none");
+void run_validate(ValidateArgs a, const Invocation& inv) {
+    if (a.out.empty()) a.out = locations::default_out("validate").string();
+    const std::vector<std::string> refs = a.ordered_references();
+    if (refs.empty())
+        throw CommandError("validate: --references: expected one or more of embree, povray, "
+                           "blender",
+                           cli::kUsageExit);
+    const std::vector<scene::Scene> scenes = load_scenes(a);
+
     validate::Run run;
     run.command = run_info::command_line(inv.argc, inv.argv);
     run.build = run_info::build_json().dump();
     run.host = run_info::host_description();
-    run.thresholds = a.limits;
+    run.given = a.limits;
+    run.floors = a.floors;
     run.renderers = {"marcher"};
-    for (const auto& r : a.ordered_references()) run.renderers.push_back(r);
+    run.renderers.insert(run.renderers.end(), refs.begin(), refs.end());
+    const validate::Thresholds limits = run.applied();
     const marcher::Preset preset = a.march.preset_with_overrides();
     run.parameters = {{"preset", a.march.preset},
                       {"march", run_info::to_json(preset.march)},
                       {"compile", run_info::to_json(preset.compile)},
                       {"spp", 1},
                       {"threads", a.threads},
-                      {"references", a.ordered_references()},
+                      {"references", refs},
                       {"reference_max_distance", "t_max"}};
+    std::vector<NamedImage> images;
     std::vector<std::string> failed;
-    for (const auto& path : a.scenes) {
-        validate::SceneResult r = validate_scene(path, a, a.out);
+    for (size_t k = 0; k < scenes.size(); ++k) {
+        const std::string& path = a.scenes[k];
+        validate::SceneResult r = validate_scene(path, scenes[k], a, preset, limits, images);
         if (!a.quiet)
             for (const auto& p : r.pairs) {
                 const validate::Comparison& c = p.cmp;
-                std::printf("%s: %dx%d, %s / %s: mask %.4f%%, |dZ| p99 %.2e (%.2e of extent), "
-                            "normal p99 %.3f deg, PSNR %.1f dB",
+                std::printf("%s: %dx%d, %s / %s: mask %.4f%%, different surface %.4f%%, |dZ| p99 "
+                            "%.2e (%.2e of extent), normal p99 %.3f deg, PSNR %.1f dB",
                             path.c_str(), r.width, r.height, p.a.c_str(), p.b.c_str(),
-                            c.mask_disagreement_percent(), c.dz.p99, c.dz_relative.p99,
-                            c.normal_deg.p99, c.psnr);
+                            c.mask_disagreement_percent(), c.different_surface_percent(), c.dz.p99,
+                            c.dz_relative.p99, c.normal_deg.p99, c.psnr);
                 if (c.within_bound_percent)
                     std::printf(", %.2f%% within the tessellation bound", *c.within_bound_percent);
-                std::printf(": %s\n", p.failures.empty() ? "pass" : "FAIL");
+                std::printf(": %s\n", p.verdict() == "fail" ? "FAIL" : p.verdict().c_str());
             }
         // "spheres (marcher / embree: p99 |dZ| ... > ...)": the error line names what failed.
         for (const auto& p : r.pairs)
@@ -159,11 +238,19 @@ void run_validate(const ValidateArgs& a, const Invocation& inv) {
                                  text_file::join(p.failures, "; ") + ")");
         run.scenes.push_back(std::move(r));
     }
-    validate::write_report(run, a.out);
-    if (!failed.empty()) {
-        const std::string list = text_file::join(failed);
-        throw CommandError("validation failed for " + list + " (details in " + a.out +
-                           "/summary.md)");
+    write_outputs(a.out, images, run);
+    const std::string report = a.out + "/summary.md";
+    if (!failed.empty())
+        throw CommandError("validation failed for " + text_file::join(failed) + " (details in " +
+                           report + ")");
+    if (!a.quiet) {
+        if (limits.any())
+            std::printf("validate: %s, by %s\n", run.verdict().c_str(),
+                        run.thresholds_text().c_str());
+        else
+            std::printf("validate: not judged (no thresholds given; --floors applies the floors "
+                        "for exact references)\n");
+        std::printf("validate: report in %s\n", report.c_str());
     }
 }
 
@@ -174,48 +261,61 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
     CLI::App* cmd = app.add_subcommand(
         "validate",
         "Render scenes with the marcher and with references (Embree, POV-Ray, Blender) at pixel "
-        "centres, and report per-pixel differences (mask, depth, normal, colour) of every pair "
-        "with images and summary.md");
+        "centres, and report per-pixel differences (mask, surface, depth, normal, colour) of "
+        "every pair with images and summary.md. Thresholds (or --floors) judge each pair pass "
+        "or fail and exit 1 on a failure; without any, every pair is \"not judged\" and it "
+        "exits 0");
     cmd->add_option("scenes", args->scenes,
                     "Scene files (analytic ones for Embree and Blender; POV-Ray also takes smooth "
-                    "blends and perturbed spheres)")
+                    "blends and perturbed spheres, as isosurfaces)")
         ->required();
-    cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
-    cmd->add_option("--width", args->width, "Image width (overrides the scene)")
-        ->check(CLI::Range(1, 32768));
-    cmd->add_option("--height", args->height, "Image height (overrides the scene)")
-        ->check(CLI::Range(1, 32768));
+    cmd->add_option("--out", args->out,
+                    "Output directory (default: marchlab-out/validate), made only once there is "
+                    "a report to write");
+    cli::add_image_options(cmd, args->image, cli::ImageFlags::SizeOnly);
     cmd->add_option("--tool-timeout", args->tool_timeout_s,
                     "Seconds POV-Ray or Blender may run before it is stopped with an error")
-        ->check(CLI::Range(1, 86400))
+        ->check(cli::int_range(1, 86400))
         ->capture_default_str();
-    cmd->add_option("--threads", args->threads, "CPU threads; 0 = all")->check(CLI::Range(0, 4096));
+    cli::add_threads_option(cmd, args->threads);
     cmd->add_option("--references,--reference", args->references,
-                    "The renderers the marcher is compared with, comma-separated: embree, povray "
-                    "(POV-Ray 3.7, the povray program), blender (Blender 3.4, the blender "
-                    "program); every pair of renderers is reported")
+                    "The renderers the marcher is compared with, comma-separated: embree "
+                    "(exact), povray (POV-Ray 3.7, the povray program: exact, and isosurfaces "
+                    "for smooth blends and perturbed spheres), blender (Blender 3.4, the blender "
+                    "program: meshes); every pair of renderers is reported")
         ->delimiter(',')
-        ->check(CLI::IsMember({"embree", "povray", "blender"}))
+        ->check(cli::one_of(validate::reference_names()))
         ->capture_default_str();
     add_march_options(cmd, args->march);
+    cmd->add_flag("--floors", args->floors,
+                  "Judge every pair by the floors for exact references: " +
+                      validate::Thresholds::floors().text() +
+                      " (pairs with Blender: the first two); a threshold given below replaces "
+                      "its floor");
     cmd->add_option("--max-mask-percent", args->limits.max_mask_percent,
                     "Fail when more than this % of pixels are hit by one renderer only")
-        ->check(CLI::NonNegativeNumber);
+        ->check(cli::number_range(0, 100));
+    cmd->add_option("--max-id-percent", args->limits.max_id_percent,
+                    "Fail when more than this % of pixels are hit by both renderers but on "
+                    "different top-level surfaces (the id AOV)")
+        ->check(cli::number_range(0, 100));
     cmd->add_option("--max-dz-p99", args->limits.max_dz_p99_relative,
-                    "Fail when the 99th percentile of |dZ| / scene extent exceeds this (pairs "
-                    "without Blender)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option(
-           "--max-normal-p99", args->limits.max_normal_p99_deg,
-           "Fail when the 99th percentile of the normal angle error exceeds this (degrees; "
-           "pairs without Blender)")
-        ->check(CLI::NonNegativeNumber);
+                    "Fail when the 99th percentile of |dZ| / scene extent over the common hits "
+                    "on the same surface exceeds this (pairs without Blender). The extent: the "
+                    "diagonal of the box around the scene's bounded leaves (planes and infinite "
+                    "cylinders left out)")
+        ->check(cli::non_negative_number());
+    cmd->add_option("--max-normal-p99", args->limits.max_normal_p99_deg,
+                    "Fail when the 99th percentile of the normal angle error over the common hits "
+                    "on the same surface exceeds this (degrees; pairs without Blender)")
+        ->check(cli::number_range(0, 180));
     cmd->add_option("--min-psnr", args->limits.min_psnr_db,
-                    "Fail when colour PSNR is below this (dB; pairs without Blender)");
+                    "Fail when colour PSNR is below this (dB; pairs without Blender)")
+        ->check(cli::non_negative_number());
     cmd->add_option("--min-within-bound", args->limits.min_within_bound_percent,
-                    "Pairs with Blender: fail when fewer than this % of common hits lie within "
-                    "the depth error its tessellation explains")
-        ->check(CLI::Range(0.0, 100.0));
-    cmd->add_flag("-q,--quiet", args->quiet, "No per-scene lines");
+                    "Pairs with Blender: fail when fewer than this % of the common hits on the "
+                    "same surface lie within the depth error its tessellation explains")
+        ->check(cli::number_range(0, 100));
+    cli::add_quiet_flag(cmd, args->quiet, "No per-pair lines, no verdict and no report line");
     cmd->callback([args, inv] { run_validate(*args, inv); });
 }

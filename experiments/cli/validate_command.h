@@ -1,4 +1,5 @@
-// `marchlab validate SCENE...`: the marcher against the exact Embree reference, per pixel.
+// `marchlab validate SCENE...`: the marcher against its references (Embree by default; POV-Ray,
+// Blender), per pixel, with verdicts only where thresholds (or --floors) judge.
 #pragma once
 
 #include "experiments/cli/command.h"

@@ -14,16 +14,31 @@
 namespace validate {
 
 // Limits a pair of renders must stay within; unset ones are not checked. A pair with a
-// tessellated renderer (Blender) is held to the mask limit and to min_within_bound_percent;
+// tessellated renderer (Blender) is held to the mask, different-surface and in-bound limits;
 // its depths, normals and colours follow its meshes, so the other limits are not applied.
 struct Thresholds {
     std::optional<double> max_mask_percent;    // pixels where only one renderer hits, %
+    std::optional<double> max_id_percent;      // pixels where both hit different surfaces, %
     std::optional<double> max_dz_p99_relative; // p99 |dZ| / scene extent
     std::optional<double> max_normal_p99_deg;
     std::optional<double> min_psnr_db;
-    std::optional<double> min_within_bound_percent; // common hits within the tessellation bound
+    std::optional<double> min_within_bound_percent; // same-surface hits within the bound, %
 
-    // Human-readable reasons the comparison fails; empty when it passes.
+    // The floors for exact references (--floors), which the test suite holds the marcher to
+    // on the canonical scenes (tests/CMakeLists.txt, validate_canonical_scenes_precise; README
+    // "Validation against exact ray tracing"): mask disagreement <= 0.1 %, different surface
+    // <= 0.1 %, p99 |dZ| <= 1e-4 of the extent, p99 normal error <= 0.5 degrees.
+    static Thresholds floors();
+    // Each limit set here, else `other`'s.
+    Thresholds or_else(const Thresholds& other) const;
+
+    bool any() const;
+    // "mask disagreement <= 0.1 %, ..., p99 normal error <= 0.5°"; "none".
+    std::string text() const;
+    // Whether a limit set here applies to the pair at all; a pair none applies to is "not
+    // judged", neither passed nor failed.
+    bool judges(const Comparison& c) const;
+    // Human-readable reasons the comparison fails; empty when it passes (or is not judged).
     std::vector<std::string> failures(const Comparison& c) const;
     nlohmann::json to_json() const;
 };
@@ -32,25 +47,44 @@ struct Thresholds {
 struct PairResult {
     std::string a, b;
     Comparison cmp;
+    bool judged = false; // a threshold applied to it
     std::vector<std::string> failures;
+    std::string verdict() const; // "not judged", "pass" or "fail"
 };
+
+// Over several pairs: "fail" when one fails, "not judged" when no threshold applies to any,
+// "pass" when every pair is judged and passes, and "pass (2 of 3 pairs judged)" between.
+std::string verdict_of(const std::vector<PairResult>& pairs);
 
 struct SceneResult {
     std::string scene; // path of the scene file
     std::string name;  // file stem, used for image names
     int width = 0, height = 0;
-    std::vector<double> seconds; // per renderer, in the run's order
-    double mean_steps = 0.0;     // the marcher: SDF evaluations per ray while marching
+    double extent = 1.0;              // scene_extent()
+    std::vector<std::string> methods; // per renderer, in the run's order (references.h)
+    std::string isosurfaces;          // the surfaces POV-Ray renders as isosurfaces, if any
+    std::vector<double> seconds;      // per renderer, in the run's order
+    double mean_steps = 0.0;          // the marcher: SDF evaluations per ray while marching
     std::vector<PairResult> pairs;
     bool failed() const;
+    std::string verdict() const { return verdict_of(pairs); }
 };
 
 struct Run {
     std::string command, build, host;
     std::vector<std::string> renderers; // the marcher first, then the references
     nlohmann::json parameters;
-    Thresholds thresholds;
+    Thresholds given;    // on the command line
+    bool floors = false; // --floors: Thresholds::floors() where none was given
     std::vector<SceneResult> scenes;
+
+    // The limits the run applies: those given, and the floors where none was given.
+    Thresholds applied() const;
+    // Per applied limit, by its to_json() name: "given" or "floors".
+    nlohmann::json sources() const;
+    // "mask disagreement <= 0.1 % (floors), p99 |dZ| / extent <= 1e-12 (given)"; "none".
+    std::string thresholds_text() const;
+    std::string verdict() const; // verdict_of every scene's pairs
 };
 
 // Writes dir/summary.md and dir/summary.json (atomically). Images, named by write_report's

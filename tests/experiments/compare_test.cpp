@@ -70,6 +70,46 @@ TEST_CASE("mask, depth, normal and colour differences are counted exactly", "[va
     CHECK_THAT(c.psnr, WithinAbs(20.0, 1e-3));
 }
 
+TEST_CASE("both hits on different surfaces are counted apart, out of the depth statistics",
+          "[validate]") {
+    // a sees surface 0 everywhere at depth 2 facing +z. b: pixel 0 missed (one-sided), pixels
+    // 10..14 on surface 1 at depth 5 facing +x (another surface behind: 90 degrees, |dZ| 3),
+    // pixel 20 on surface 0 but 0.25 deeper. So 99 common hits, 5 on different surfaces, and
+    // over the 94 on the same surface the only depth error is pixel 20's.
+    auto a = flat_hits(10, 10), b = flat_hits(10, 10);
+    b.mask[0] = 0.0f;
+    for (size_t i = 10; i < 15; ++i) {
+        b.id[i] = 1.0f, b.z[i] = 5.0f;
+        b.normal[3 * i] = 1.0f, b.normal[3 * i + 2] = 0.0f;
+    }
+    b.z[20] = 2.25f;
+    const auto c = validate::compare(a, b, 2.0);
+    CHECK(c.only_a == 1);
+    CHECK(c.only_b == 0);
+    CHECK(c.both == 99);
+    CHECK(c.different_surface == 5);
+    CHECK(c.same_surface() == 94);
+    CHECK_THAT(c.different_surface_percent(), WithinAbs(5.0, 1e-12));
+    CHECK_THAT(c.mask_disagreement_percent(), WithinAbs(1.0, 1e-12)); // the mask is not the id
+    CHECK(c.dz.max == 0.25);                                          // not 3: those are apart
+    CHECK(c.dz_relative.max == 0.125);
+    CHECK(c.normal_deg.max == 0.0); // not 90
+    const auto j = c.to_json();
+    CHECK(j.at("different_surface") == 5);
+    CHECK(j.at("same_surface_hits") == 94);
+
+    // --max-id-percent judges them; the mask limit does not see them.
+    validate::Thresholds t;
+    t.max_id_percent = 4.0;
+    t.max_mask_percent = 1.0;
+    REQUIRE(t.judges(c));
+    const auto f = t.failures(c);
+    REQUIRE(f.size() == 1);
+    CHECK(f[0] == "both hit, different surface 5% > 4%");
+    t.max_id_percent = 5.0;
+    CHECK(t.failures(c).empty());
+}
+
 TEST_CASE("scene extent is the diagonal of the bounded primitives' box", "[validate]") {
     // A unit sphere at the origin and a box of half extents 1 at x = 4: the box spans
     // [-1, 5] x [-1, 1] x [-1, 1]; the plane is unbounded and ignored.
@@ -81,6 +121,31 @@ TEST_CASE("scene extent is the diagonal of the bounded primitives' box", "[valid
                      {"type": "plane", "material": "m"}]})",
                            "extent.json");
     CHECK_THAT(validate::scene_extent(s), WithinRel(std::sqrt(36.0 + 4.0 + 4.0), 1e-12));
+
+    // Inside CSG: an infinite cylinder cut by a box counts by the box alone; a difference's
+    // subtracted sphere (radius 0.5 at y = 3, scaled by 2 with its parent) counts too.
+    const auto csg = scene::parse_scene(
+        R"({"camera": {"lookfrom": [0,0,9], "lookat": [0,0,0], "vfov": 40},
+        "image": {"width": 8, "height": 8}, "materials": {"m": {"type": "normals"}},
+        "surfaces": [{"type": "intersection", "material": "m", "children": [
+                        {"type": "infinite_cylinder", "radius": 0.5},
+                        {"type": "box", "half_extents": [1, 1, 1]}]},
+                     {"type": "difference", "material": "m", "transform": {"scale": 2},
+                      "children": [{"type": "box", "half_extents": [0.5, 0.5, 0.5]},
+                                   {"type": "sphere", "radius": 0.5, "transform": {"translate": [0, 1.5, 0]}}]},
+                     {"type": "infinite_cylinder", "radius": 1, "material": "m"}]})",
+        "extent_csg.json");
+    // Boxes [-1, 1]^3, [-1, 1]^3 (the scaled box) and [-1, 1] x [2, 4] x [-1, 1] (the sphere):
+    // [-1, 1] x [-1, 4] x [-1, 1].
+    CHECK_THAT(validate::scene_extent(csg), WithinRel(std::sqrt(4.0 + 25.0 + 4.0), 1e-12));
+
+    // Unbounded surfaces alone: extent 1.
+    const auto planes = scene::parse_scene(
+        R"({"camera": {"lookfrom": [0,1,5], "lookat": [0,0,0], "vfov": 40},
+        "image": {"width": 8, "height": 8}, "materials": {"m": {"type": "normals"}},
+        "surfaces": [{"type": "plane", "material": "m"}, {"type": "infinite_cylinder", "radius": 1, "material": "m"}]})",
+        "extent_planes.json");
+    CHECK(validate::scene_extent(planes) == 1.0);
 }
 
 TEST_CASE("a tessellated renderer's depth bound counts the common hits it explains", "[validate]") {

@@ -1,9 +1,12 @@
-// experiments/cli/validate_command.cpp: `marchlab validate` end to end, where it must fail.
+// experiments/cli/validate_command.cpp: `marchlab validate` end to end, on 32-pixel renders.
 // A threshold no float renderer can meet (p99 |dZ| / extent <= 1e-12: the marcher's depths
 // are floats, about 6e-8 relative at best, and it stops up to eps = 1e-5 short of the surface)
 // makes the run fail, say so, and name the threshold in the report; the same run with a
-// threshold it meets by orders of magnitude passes, so the failure is the threshold's. An
-// empty --references is refused before anything is rendered or written.
+// threshold it meets by orders of magnitude passes, so the failure is the threshold's. With
+// no threshold nothing is judged; --floors judges by the documented floors. A scene a
+// reference refuses, and an empty --references, are refused before anything is rendered or
+// written. A thin table top that the paper preset's minimum step skips shows as hits on
+// different surfaces, not in the mask.
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_paths.h"
@@ -19,10 +22,13 @@
 namespace {
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
 using Catch::Matchers::StartsWith;
 
 const std::string kBin = test::kMarchlabBinary;
 const std::string kScene = std::string(test::kSourceDir) + "/scenes/spheres.json";
+const std::string kSmooth = std::string(test::kSourceDir) + "/scenes/smooth.json";
+const std::string kTable = std::string(test::kSourceDir) + "/tests/experiments/table_on_floor.json";
 
 std::string read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -57,8 +63,11 @@ TEST_CASE("validate exits nonzero when a threshold fails, and names it", "[cli][
     CAPTURE(md);
     CHECK_THAT(md, Contains("marcher / embree: p99 |dZ|/extent ") && Contains(" > 1e-12"));
     CHECK_THAT(md, Contains("**fail**"));
+    CHECK_THAT(md, Contains("- thresholds: p99 |dZ| / extent <= 1e-12 (given)\n"));
     const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
     CHECK(j.at("thresholds") == nlohmann::json{{"max_dz_p99_relative", 1e-12}});
+    CHECK(j.at("threshold_sources") == nlohmann::json{{"max_dz_p99_relative", "given"}});
+    CHECK(j.at("verdict") == "fail");
     const auto& pair = j.at("scenes").at(0).at("pairs").at(0);
     REQUIRE(pair.at("failures").size() == 1);
     const std::string why = pair.at("failures").at(0).get<std::string>();
@@ -83,6 +92,136 @@ TEST_CASE("validate refuses an empty --references before writing anything", "[cl
     CHECK(r.status != 0);
     CHECK(r.status != -1);
     CHECK_THAT(r.output, Contains("--references") && Contains("embree"));
+    CHECK(r.status == 2);                               // a command-line error
     CHECK(r.output.find(" pass") == std::string::npos); // nothing was compared
     CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("validate without thresholds judges nothing, says so and exits 0", "[cli][validate]") {
+    test::TempDir dir;
+    const std::string out = dir.file("plain");
+    const auto r = validate(out, "");
+    CAPTURE(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Contains("marcher / embree: mask ") && Contains(": not judged\n"));
+    CHECK(r.output.find("pass") == std::string::npos);
+    // The last line says where the report is.
+    CHECK_THAT(r.output, EndsWith("\nvalidate: report in " + out + "/summary.md\n"));
+
+    const std::string md = read_file(out + "/summary.md");
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("- thresholds: none\n"));
+    CHECK_THAT(md, Contains("- verdict: not judged"));
+    CHECK_THAT(md, Contains("| not judged |"));
+    CHECK(md.find("| pass |") == std::string::npos);
+    const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
+    CHECK(j.at("thresholds") == nlohmann::json::object());
+    CHECK(j.at("verdict") == "not judged");
+    CHECK(j.at("scenes").at(0).at("verdict") == "not judged");
+    CHECK(j.at("scenes").at(0).at("pairs").at(0).at("judged") == false);
+}
+
+TEST_CASE("validate --floors judges by the floors, and a given threshold replaces its floor",
+          "[cli][validate]") {
+    test::TempDir dir;
+    const auto r = validate(dir.file("floors"), "--floors");
+    CAPTURE(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Contains(": pass\n") && Contains("validate: pass, by mask disagreement "
+                                                          "<= 0.1 % (floors)"));
+    auto j = nlohmann::json::parse(read_file(dir.file("floors") + "/summary.json"));
+    // README's floors for exact references, and the different-surface one beside the mask's.
+    CHECK(j.at("thresholds") == nlohmann::json{{"max_mask_percent", 0.1},
+                                               {"max_id_percent", 0.1},
+                                               {"max_dz_p99_relative", 1e-4},
+                                               {"max_normal_p99_deg", 0.5}});
+    for (const auto& [name, source] : j.at("threshold_sources").items()) {
+        CAPTURE(name);
+        CHECK(source == "floors");
+    }
+    CHECK(j.at("verdict") == "pass");
+
+    const auto strict = validate(dir.file("strict"), "--floors --max-dz-p99 1e-12");
+    CAPTURE(strict.output);
+    CHECK(strict.status == 1);
+    CHECK_THAT(strict.output, Contains("p99 |dZ|/extent ") && Contains(" > 1e-12)"));
+    j = nlohmann::json::parse(read_file(dir.file("strict") + "/summary.json"));
+    CHECK(j.at("thresholds").at("max_dz_p99_relative") == 1e-12);
+    CHECK(j.at("threshold_sources").at("max_dz_p99_relative") == "given");
+    CHECK(j.at("threshold_sources").at("max_mask_percent") == "floors");
+    CHECK(j.at("scenes").at(0).at("pairs").at(0).at("failures").size() == 1);
+    const std::string md = read_file(dir.file("strict") + "/summary.md");
+    CHECK_THAT(md, Contains("p99 |dZ| / extent <= 1e-12 (given)") &&
+                       Contains("p99 normal error <= 0.5° (floors)"));
+}
+
+TEST_CASE("validate names the node a reference refuses and the reference that can judge it",
+          "[cli][validate]") {
+    test::TempDir dir;
+    // A folder that was there stays as it was; one that was not is not made.
+    std::filesystem::create_directories(dir.file("kept"));
+    std::ofstream(dir.file("kept/notes.txt")) << "mine\n";
+    for (const std::string& out : {dir.file("new/deeper"), dir.file("kept")}) {
+        CAPTURE(out);
+        // spheres.json first: it would render, but nothing is rendered before every scene is
+        // known to be taken.
+        const auto r = test::run_command(kBin + " validate " + kScene + " " + kSmooth +
+                                         " --width 32 --out " + out);
+        CAPTURE(r.output);
+        CHECK(r.status == 1);
+        // smooth.json's surfaces[0] has k = 0 (a hard union); surfaces[1] is the first blend.
+        CHECK_THAT(r.output, Contains("marchlab: error: validate: " + kSmooth +
+                                      ": embree cannot render surfaces[1]: smooth_union") &&
+                                 Contains("; --references povray can judge it (isosurface)\n"));
+        CHECK(r.output.find("marcher / embree") == std::string::npos); // nothing compared
+    }
+    CHECK_FALSE(std::filesystem::exists(dir.file("new")));
+    size_t entries = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.file("kept")))
+        ++entries;
+    CHECK(entries == 1);
+    CHECK(read_file(dir.file("kept/notes.txt")) == "mine\n");
+}
+
+TEST_CASE("validate writes to marchlab-out/validate when not given --out", "[cli][validate]") {
+    test::TempDir dir;
+    const auto r = test::run_command("cd " + dir.path().string() + " && " + kBin + " validate " +
+                                     kScene + " --width 16");
+    CAPTURE(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, EndsWith("\nvalidate: report in marchlab-out/validate/summary.md\n"));
+    CHECK(std::filesystem::exists(dir.file("marchlab-out/validate/summary.md")));
+    CHECK(std::filesystem::exists(dir.file("marchlab-out/validate/spheres_sheet.png")));
+}
+
+TEST_CASE("validate counts a table top skipped for the floor as hits on different surfaces",
+          "[cli][validate]") {
+    // Embree's ids are the truth: where it meets the 0.2 mm top, the paper preset's 1e-3
+    // minimum step can carry the marcher through to the floor. Every pixel still hits in
+    // both, so the mask agrees; --max-id-percent sees it.
+    test::TempDir dir;
+    const auto paper = test::run_command(kBin + " validate " + kTable +
+                                         " --width 64 --preset paper --max-id-percent 0.1 --out " +
+                                         dir.file("paper"));
+    CAPTURE(paper.output);
+    CHECK(paper.status == 1);
+    CHECK_THAT(paper.output, Contains("table_on_floor (marcher / embree: both hit, different "
+                                      "surface "));
+    const auto j = nlohmann::json::parse(read_file(dir.file("paper") + "/summary.json"));
+    const auto& p = j.at("scenes").at(0).at("pairs").at(0);
+    CAPTURE(p.dump());
+    CHECK(p.at("only_a") == 0);
+    CHECK(p.at("only_b") == 0);
+    CHECK(p.at("different_surface").get<long long>() > 30); // 37 of 3072 when written
+    CHECK(p.at("different_surface_percent").get<double>() < 5.0);
+    CHECK(p.at("failures").size() == 1);
+
+    // The precise preset (no minimum step) meets the top wherever Embree does.
+    const auto precise =
+        test::run_command(kBin + " validate " + kTable + " --width 64 --max-id-percent 0 --out " +
+                          dir.file("precise"));
+    CAPTURE(precise.output);
+    CHECK(precise.status == 0);
+    const auto k = nlohmann::json::parse(read_file(dir.file("precise") + "/summary.json"));
+    CHECK(k.at("scenes").at(0).at("pairs").at(0).at("different_surface") == 0);
 }
