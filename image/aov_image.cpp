@@ -15,11 +15,12 @@ AovImage::AovImage(int w, int h, bool with_aovs) : width(w), height(h) {
 
 View view_of(AovImage& img) {
     View v;
-    v.width = img.width, v.height = img.height, v.rgb = img.rgb.data();
-    if (img.has_aovs()) {
-        v.z = img.z.data(), v.normal = img.normal.data(), v.mask = img.mask.data();
-        v.steps = img.steps.data(), v.id = img.id.data();
-    }
+    const auto data = [](std::vector<float>& plane) {
+        return plane.empty() ? nullptr : plane.data();
+    };
+    v.width = img.width, v.height = img.height, v.rgb = data(img.rgb);
+    v.z = data(img.z), v.normal = data(img.normal), v.mask = data(img.mask);
+    v.steps = data(img.steps), v.id = data(img.id);
     return v;
 }
 

@@ -13,17 +13,20 @@ namespace image {
 struct AovImage {
     int width = 0, height = 0;
     std::vector<float> rgb;    // 3 per pixel
-    std::vector<float> z;      // the AOVs: empty when not rendered
-    std::vector<float> normal; // 3 per pixel
+    std::vector<float> z;      // the AOVs: empty when not rendered (or, read from a file
+    std::vector<float> normal; // that lacks some, each one that it lacks); normal 3 per pixel
     std::vector<float> mask, steps, id;
 
     AovImage() = default;
     AovImage(int w, int h, bool with_aovs);
-    bool has_aovs() const { return !z.empty(); }
+    // Every AOV is there (a renderer makes all or none; a file may hold some: image_file.h).
+    bool has_aovs() const {
+        return !z.empty() && !normal.empty() && !mask.empty() && !steps.empty() && !id.empty();
+    }
     size_t pixels() const { return size_t(width) * size_t(height); }
 };
 
-// The view a renderer writes `img` through; AOV pointers are null when it has none.
+// The view a renderer writes `img` through; an AOV's pointer is null when its plane is empty.
 View view_of(AovImage& img);
 
 } // namespace image

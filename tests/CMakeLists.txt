@@ -142,7 +142,8 @@ marchlab_test(reference_tests reference EXTERNAL
 target_link_libraries(reference_tests PRIVATE marchlab_reference marchlab_marcher marchlab_validate)
 
 marchlab_test(render_tests render EXTERNAL
-  render/convention_test.cpp)
+  render/convention_test.cpp
+  render/scene_check_test.cpp)
 target_link_libraries(render_tests PRIVATE marchlab_render)
 
 marchlab_test(experiments_tests experiments
