@@ -110,7 +110,7 @@ endif()
 
 marchlab_test(image_tests image
   image/image_file_test.cpp)
-target_link_libraries(image_tests PRIVATE marchlab_image_file)
+target_link_libraries(image_tests PRIVATE marchlab_image_file OpenImageIO::OpenImageIO)
 
 # sdf_test.cpp takes its polyhedra's true distances from reference/common's header-only
 # closest-point routine.
