@@ -1,5 +1,9 @@
-// image/image_file.h: files written through OpenImageIO and read back.
+// image/image_file.h: files written and read back, checked through OpenImageIO directly; the
+// module that holds the image layer's OpenImageIO use, loaded on first use and found where
+// image_file.h says.
 #include "image/image_file.h"
+#include "image/image_io_module.h"
+#include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
 #include <OpenImageIO/imageio.h>
@@ -7,11 +11,18 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 namespace {
+
+std::vector<std::string> sorted(std::vector<std::string> names) {
+    std::sort(names.begin(), names.end());
+    return names;
+}
 
 image::AovImage gradient(int w, int h) {
     image::AovImage img(w, h, true);
@@ -48,10 +59,14 @@ TEST_CASE("EXR round trip keeps every channel exactly, Z in the channel named Z"
 
     auto in = OIIO::ImageInput::open(path);
     REQUIRE(in);
-    const auto& names = in->spec().channelnames;
-    CHECK(std::find(names.begin(), names.end(), "Z") != names.end());
+    const std::vector<std::string> all = {"R",   "G",   "B",    "Z",     "N.X",
+                                          "N.Y", "N.Z", "mask", "steps", "id"};
+    CHECK(sorted(in->spec().channelnames) == sorted(all)); // OpenEXR orders them as it likes
+    CHECK(in->spec().z_channel == 3);
     CHECK(in->spec().get_string_attribute("marchlab:command") == "unit test");
     CHECK(in->spec().format == OIIO::TypeDesc::FLOAT);
+    CHECK(in->spec().channelformats.empty()); // every channel in `format`
+    CHECK(in->spec().get_string_attribute("compression") == "zip");
 }
 
 TEST_CASE("PNG holds the colour quantised to 8 bits", "[image]") {
@@ -129,4 +144,338 @@ TEST_CASE("bad output paths are refused before rendering", "[image]") {
                       Catch::Matchers::Contains("expected .png or .exr") ||
                           Catch::Matchers::Contains("directory"));
     CHECK_NOTHROW(image::check_writable(dir.file("ok.EXR")));
+}
+
+namespace {
+
+// Half's spacing at |v|: 2^(e - 10) for |v| in [2^e, 2^(e + 1)), 2^-24 below 2^-14 (subnormal).
+double half_ulp(double v) {
+    int e = 0;
+    std::frexp(std::abs(v), &e); // |v| = m 2^e, m in [0.5, 1)
+    return std::ldexp(1.0, std::max(e - 1, -14) - 10);
+}
+
+// Whether v is a half value: finite in half's range, a whole multiple of half's spacing there.
+bool is_half(double v) {
+    if (v == 0.0) return true;
+    const double q = v / half_ulp(v);
+    return std::abs(v) <= 65504.0 && q == std::round(q);
+}
+
+std::vector<std::string> channel_names(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    return in->spec().channelnames;
+}
+
+} // namespace
+
+TEST_CASE("EXR channel groups are read by name in any case and listed in the order of image_file.h",
+          "[image]") {
+    using image::ExrChannels;
+    CHECK(image::parse_exr_channels("all") == ExrChannels{});
+    CHECK(image::parse_exr_channels("RGB,Z,N,mask,steps,id") == ExrChannels{});
+    CHECK(image::parse_exr_channels("id, rgb ,z") ==
+          ExrChannels{true, true, false, false, false, true});
+    CHECK(image::parse_exr_channels("colour,normal,color,n") ==
+          ExrChannels{true, false, true, false, false, false});
+    CHECK(image::parse_exr_channels("Mask,STEPS") ==
+          ExrChannels{false, false, false, true, true, false});
+    CHECK(image::to_string(ExrChannels{}) == "RGB,Z,N,mask,steps,id");
+    CHECK(image::to_string(ExrChannels{false, true, false, false, true, true}) == "Z,steps,id");
+    for (const char* bad : {"", " ", "RGB,,Z", "rgba", "N.X", "depth"}) {
+        CAPTURE(bad);
+        CHECK_THROWS_WITH(image::parse_exr_channels(bad),
+                          Catch::Matchers::Contains("RGB,Z,N,mask,steps,id, or all"));
+    }
+}
+
+TEST_CASE("an EXR of chosen channel groups holds those alone and reads back with the others empty",
+          "[image]") {
+    test::TempDir dir;
+    const image::AovImage img = gradient(9, 6);
+    const std::string path = dir.file("some.exr");
+    image::write_image(img, path, {{"marchlab:command", "subset"}},
+                       {.exr_channels = image::parse_exr_channels("id,Z,N")});
+
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    CHECK(sorted(in->spec().channelnames) == sorted({"Z", "N.X", "N.Y", "N.Z", "id"}));
+    CHECK(in->spec().z_channel == 0);
+    CHECK(in->spec().format == OIIO::TypeDesc::FLOAT);
+    CHECK(in->spec().get_string_attribute("marchlab:command") == "subset");
+
+    const image::AovImage back = image::read_image(path);
+    CHECK(back.width == 9);
+    CHECK(back.height == 6);
+    CHECK(back.rgb.empty());
+    CHECK(back.z == img.z);
+    CHECK(back.normal == img.normal);
+    CHECK(back.id == img.id);
+    CHECK(back.mask.empty());
+    CHECK(back.steps.empty());
+    CHECK_FALSE(back.has_aovs());
+    const image::View v = image::view_of(const_cast<image::AovImage&>(back));
+    CHECK((v.rgb == nullptr && v.mask == nullptr && v.steps == nullptr));
+    CHECK((v.z != nullptr && v.normal != nullptr && v.id != nullptr));
+
+    // The colour alone needs no AOVs.
+    const image::AovImage colour_only = gradient(5, 4);
+    image::AovImage plain(5, 4, false);
+    plain.rgb = colour_only.rgb;
+    const std::string rgb_path = dir.file("rgb.exr");
+    image::write_image(plain, rgb_path, {}, {.exr_channels = image::parse_exr_channels("RGB")});
+    CHECK(sorted(channel_names(rgb_path)) == sorted({"R", "G", "B"}));
+    const image::AovImage rgb_back = image::read_image(rgb_path);
+    CHECK(rgb_back.rgb == plain.rgb);
+    CHECK_FALSE(rgb_back.has_aovs());
+    CHECK(rgb_back.z.empty());
+}
+
+TEST_CASE("an EXR needs the planes of the groups it is asked for, and one group at least",
+          "[image]") {
+    test::TempDir dir;
+    const image::AovImage plain(4, 4, false);
+    const std::string path = dir.file("x.exr");
+    CHECK_THROWS_WITH(image::write_image(plain, path),
+                      Catch::Matchers::Contains("an EXR needs the AOVs"));
+    CHECK_THROWS_WITH(
+        image::write_image(plain, path, {}, {.exr_channels = image::parse_exr_channels("RGB,Z")}),
+        Catch::Matchers::Contains("group Z was asked for"));
+    CHECK_THROWS_WITH(
+        image::write_image(plain, path, {}, {.exr_channels = image::parse_exr_channels("mask,id")}),
+        Catch::Matchers::Contains("groups mask,id were asked for"));
+    CHECK_THROWS_WITH(
+        image::write_image(gradient(4, 4), path, {},
+                           {.exr_channels = {false, false, false, false, false, false}}),
+        Catch::Matchers::Contains("no EXR channel group chosen"));
+    CHECK(std::filesystem::is_empty(dir.path()));
+}
+
+TEST_CASE(
+    "a half EXR rounds colour and normals to half while Z, mask, steps and id stay exact floats",
+    "[image]") {
+    test::TempDir dir;
+    image::AovImage img = gradient(16, 8);
+    // Values across half's range, its subnormals included, and counts and labels that half
+    // could not hold (2049 is the first integer it rounds).
+    const double colours[] = {0.0,    1e-7,    3e-6,  6.1e-5, 0.1, 1.0 / 3.0, 0.7071, 1.0,
+                              2.5e-3, 3.14159, 100.3, 2049.0, 6e4, 65504.0,   -0.25,  -4097.5};
+    for (size_t i = 0; i < img.pixels(); ++i) {
+        for (int k = 0; k < 3; ++k)
+            img.rgb[3 * i + size_t(k)] = float(colours[(i + size_t(k) * 5) % 16]);
+        const double a = 0.37 * double(i), b = 0.11 * double(i);
+        img.normal[3 * i] = float(std::sin(a) * std::cos(b));
+        img.normal[3 * i + 1] = float(std::sin(a) * std::sin(b));
+        img.normal[3 * i + 2] = float(std::cos(a));
+        img.z[i] = i % 5 == 0 ? 1e10f : 1.0f + 1e-4f * float(i);
+        img.steps[i] = float(2049 + i);
+        img.id[i] = float(4097 + 2 * int(i));
+    }
+    const std::string path = dir.file("half.exr");
+    image::write_image(img, path, {{"marchlab:command", "half"}},
+                       {.exr_channels = {}, .exr_half = true});
+
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    REQUIRE(spec.nchannels == 10);
+    for (int c = 0; c < spec.nchannels; ++c) {
+        const std::string& name = spec.channelnames[size_t(c)];
+        CAPTURE(name);
+        const bool half = name == "R" || name == "G" || name == "B" || name.rfind("N.", 0) == 0;
+        CHECK(spec.channelformat(c) == (half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT));
+    }
+    CHECK(spec.get_string_attribute("marchlab:command") == "half");
+
+    const image::AovImage back = image::read_image(path);
+    CHECK(back.z == img.z);
+    CHECK(back.mask == img.mask);
+    CHECK(back.steps == img.steps);
+    CHECK(back.id == img.id);
+    const auto rounded = [](const std::vector<float>& wrote, const std::vector<float>& read) {
+        REQUIRE(read.size() == wrote.size());
+        for (size_t k = 0; k < wrote.size(); ++k) {
+            CAPTURE(k, wrote[k], read[k]);
+            CHECK(is_half(read[k]));
+            CHECK(std::abs(double(read[k]) - double(wrote[k])) <= 0.5 * half_ulp(wrote[k]));
+        }
+    };
+    rounded(img.rgb, back.rgb);
+    rounded(img.normal, back.normal);
+    CHECK(back.rgb != img.rgb); // some values did round (1/3, 0.1, 100.3...)
+
+    // Colour beyond half's range is refused, not written as infinity; float takes it.
+    img.rgb[7] = 65505.0f;
+    const std::string big = dir.file("big.exr");
+    CHECK_THROWS_WITH(image::write_image(img, big, {}, {.exr_channels = {}, .exr_half = true}),
+                      Catch::Matchers::Contains("channel G of pixel (2, 0) is 65505, beyond "
+                                                "half's range (65504); nothing written"));
+    CHECK_FALSE(std::filesystem::exists(big));
+    image::write_image(img, big, {}, {.exr_channels = {}, .exr_half = false});
+    CHECK(image::read_image(big).rgb == img.rgb);
+}
+
+TEST_CASE("read_image takes the groups a file has and refuses part of one", "[image]") {
+    test::TempDir dir;
+    const auto write = [&](const std::string& name, const std::vector<std::string>& channels) {
+        const std::string path = dir.file(name);
+        OIIO::ImageSpec spec(3, 2, int(channels.size()), OIIO::TypeDesc::FLOAT);
+        spec.channelnames = channels;
+        std::vector<float> px(6 * channels.size());
+        for (size_t k = 0; k < px.size(); ++k) px[k] = float(k);
+        auto out = OIIO::ImageOutput::create(path);
+        REQUIRE(out);
+        REQUIRE(out->open(path, spec));
+        REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+        REQUIRE(out->close());
+        return path;
+    };
+    // Another program's order and extra channels: taken by name, extras ignored.
+    const image::AovImage a = image::read_image(write("a.exr", {"steps", "A", "B", "G", "R"}));
+    CHECK(a.rgb ==
+          std::vector<float>{4, 3, 2, 9, 8, 7, 14, 13, 12, 19, 18, 17, 24, 23, 22, 29, 28, 27});
+    CHECK(a.steps == std::vector<float>{0, 5, 10, 15, 20, 25});
+    CHECK(a.z.empty());
+
+    CHECK_THROWS_WITH(image::read_image(write("b.exr", {"R", "G", "B", "N.X", "N.Z"})),
+                      Catch::Matchers::Contains("part of the channel group N only (no N.Y)"));
+    CHECK_THROWS_WITH(image::read_image(write("c.exr", {"Y", "A"})),
+                      Catch::Matchers::Contains("neither colour (R, G, B) nor any"));
+    CHECK_THROWS_WITH(image::read_image(dir.file("missing.exr")),
+                      Catch::Matchers::Contains("missing.exr: cannot open"));
+}
+
+TEST_CASE("read_channels gives named channels of any file as planes", "[image]") {
+    test::TempDir dir;
+    const std::string path = dir.file("layers.exr");
+    const std::vector<std::string> names = {"ViewLayer.Combined.R", "ViewLayer.Depth.Z",
+                                            "ViewLayer.IndexOB.X"};
+    OIIO::ImageSpec spec(4, 3, 3, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = names;
+    std::vector<float> px(36);
+    for (size_t k = 0; k < px.size(); ++k) px[k] = 0.5f * float(k);
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+    REQUIRE(out->close());
+
+    const image::Channels c =
+        image::read_channels(path, {"ViewLayer.IndexOB.X", "ViewLayer.Combined.R"});
+    CHECK(c.width == 4);
+    CHECK(c.height == 3);
+    REQUIRE(c.planes.size() == 2);
+    for (size_t i = 0; i < 12; ++i) {
+        CAPTURE(i);
+        CHECK(c.planes[0][i] == px[3 * i + 2]);
+        CHECK(c.planes[1][i] == px[3 * i]);
+    }
+    CHECK_THROWS_WITH(image::read_channels(path, {"ViewLayer.Normal.X"}),
+                      Catch::Matchers::Contains("has no channel ViewLayer.Normal.X"));
+}
+
+// ---- The module: loaded on first use, found where image_file.h says --------------------------
+//
+// A process loads the module once, so each of these runs this test program again, on one
+// hidden case (never run by CTest) that reports where the module came from.
+
+namespace {
+
+std::string self_exe() {
+    return std::filesystem::read_symlink("/proc/self/exe").string();
+}
+
+// The file that /proc/self/maps names for the loaded module, or "" when it is not loaded.
+std::string loaded_module() {
+    std::ifstream maps("/proc/self/maps");
+    for (std::string line; std::getline(maps, line);) {
+        const auto at = line.find('/');
+        if (at != std::string::npos &&
+            line.find(image::io_module::kModuleFile) != std::string::npos)
+            return line.substr(at);
+    }
+    return "";
+}
+
+// Runs `exe` on one hidden case of this file with `env` (NAME=value ...) before it; true when
+// that case ran and passed (Catch2 exits 0 when no case matches).
+bool run_case(const std::string& exe, const std::string& name, const std::string& env) {
+    const auto r = test::run_command("env " + env + " '" + exe + "' '" + name + "'");
+    CAPTURE(exe, name, env, r.output);
+    CHECK(r.status == 0);
+    CHECK(r.output.find("All tests passed") != std::string::npos);
+    return r.status == 0 && r.output.find("All tests passed") != std::string::npos;
+}
+
+} // namespace
+
+TEST_CASE("module child: loaded by the first image only and from MARCHLAB_TEST_MODULE",
+          "[.module]") {
+    test::TempDir dir;
+    CHECK(image::file_kind("a.exr") == image::FileKind::Exr);
+    image::check_writable(dir.file("a.png"));
+    CHECK(loaded_module().empty()); // neither needs it
+    image::write_image(gradient(3, 3), dir.file("a.png"));
+    const char* expected = std::getenv("MARCHLAB_TEST_MODULE");
+    REQUIRE(expected);
+    CHECK(loaded_module() == expected);
+}
+
+TEST_CASE("module child: a module that cannot be loaded is named", "[.module]") {
+    test::TempDir dir;
+    const char* bad = std::getenv("MARCHLAB_IMAGE_IO");
+    REQUIRE(bad);
+    image::check_writable(dir.file("a.png"));     // needs no module
+    for (int attempt = 0; attempt < 2; ++attempt) // the failure is remembered, not retried
+        CHECK_THROWS_WITH(image::write_image(gradient(3, 3), dir.file("a.png")),
+                          Catch::Matchers::Contains("cannot load marchlab's image module") &&
+                              Catch::Matchers::Contains(std::string("tried ") + bad + " (") &&
+                              Catch::Matchers::Contains("MARCHLAB_IMAGE_IO names it"));
+    CHECK_THROWS_WITH(image::read_image(dir.file("a.png")),
+                      Catch::Matchers::Contains("cannot load marchlab's image module"));
+    CHECK(std::filesystem::is_empty(dir.path()));
+}
+
+TEST_CASE("the image module is loaded on first use, found beside an installed program, in the "
+          "build tree or by MARCHLAB_IMAGE_IO",
+          "[image]") {
+    namespace fs = std::filesystem;
+    const std::string exe = self_exe();
+    const fs::path build_module = fs::canonical(image::io_module::kBuildTreeModule);
+    const std::string child =
+        "module child: loaded by the first image only and from MARCHLAB_TEST_MODULE";
+    {
+        // A test program in the build tree: the build tree's module.
+        run_case(exe, child, "MARCHLAB_TEST_MODULE=" + build_module.string());
+    }
+    test::TempDir dir;
+    {
+        // An installed layout: <prefix>/bin/program, <prefix>/lib/marchlab/module (or the
+        // configured libdir), which comes before the build tree's.
+        const fs::path bin = dir.path() / "prefix" / "bin";
+        const fs::path lib = (bin / image::io_module::kInstalledDir).lexically_normal();
+        fs::create_directories(bin), fs::create_directories(lib);
+        fs::copy_file(exe, bin / "program");
+        fs::permissions(bin / "program", fs::perms::owner_all);
+        fs::copy_file(build_module, lib / image::io_module::kModuleFile);
+        run_case((bin / "program").string(), child,
+                 "MARCHLAB_TEST_MODULE=" +
+                     fs::canonical(lib / image::io_module::kModuleFile).string());
+    }
+    {
+        // MARCHLAB_IMAGE_IO names another copy.
+        const fs::path copy = dir.path() / "elsewhere" / image::io_module::kModuleFile;
+        fs::create_directories(copy.parent_path());
+        fs::copy_file(build_module, copy);
+        run_case(exe, child,
+                 "MARCHLAB_IMAGE_IO=" + copy.string() +
+                     " MARCHLAB_TEST_MODULE=" + fs::canonical(copy).string());
+    }
+    // One that does not exist, and a file that is no module: refused with the path tried.
+    const std::string refused = "module child: a module that cannot be loaded is named";
+    const fs::path not_module = dir.path() / "not_a_module.so";
+    std::ofstream(not_module) << "not a shared object";
+    for (const fs::path& bad : {dir.path() / "missing.so", not_module})
+        run_case(exe, refused, "MARCHLAB_IMAGE_IO=" + bad.string());
 }
