@@ -153,6 +153,7 @@ marchlab_test(experiments_tests experiments
   experiments/cli_common_test.cpp
   experiments/cli_usage_test.cpp
   experiments/render_command_test.cpp
+  experiments/check_command_test.cpp
   experiments/validate_command_test.cpp
   experiments/sdfcheck_test.cpp
   experiments/speedup_test.cpp

@@ -5,6 +5,7 @@
 #include "experiments/cli/usage_error.h"
 #include "experiments/common/build_info.h"
 #ifndef MARCHLAB_MINIMAL
+#include "experiments/cli/check_command.h"
 #include "experiments/cli/figures_command.h"
 #include "experiments/cli/regress_command.h"
 #include "experiments/cli/render_command.h"
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     add_figures_command(app, inv);
     add_sdfcheck_command(app, inv);
     add_regress_command(app, inv);
+    add_check_command(app, inv);
 #endif
     add_speedup_command(app, inv);
     try {
