@@ -41,4 +41,16 @@ inline void check_view(const RenderSettings& s, const image::View& out) {
                                     std::to_string(s.width) + "x" + std::to_string(s.height));
 }
 
+// Throws std::invalid_argument unless `out` is a region of the settings' image with its
+// top-left pixel at (x0, y0): a crop.
+inline void check_region(const RenderSettings& s, const image::View& out, int x0, int y0) {
+    if (x0 < 0 || y0 < 0 || out.width < 1 || out.height < 1 || x0 + out.width > s.width ||
+        y0 + out.height > s.height)
+        throw std::invalid_argument("render: a " + std::to_string(out.width) + "x" +
+                                    std::to_string(out.height) + " region at (" +
+                                    std::to_string(x0) + ", " + std::to_string(y0) +
+                                    ") does not fit in the " + std::to_string(s.width) + "x" +
+                                    std::to_string(s.height) + " image");
+}
+
 } // namespace marcher

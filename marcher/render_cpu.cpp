@@ -23,7 +23,7 @@ struct Partial {
 // One tile: all rays of its pixels traced in one batch, then gathered per pixel in the
 // order render_pixel() uses.
 void render_tile(const Program& prog, const Frame& f, const MarchParams& mp, const image::View& out,
-                 const tbb::blocked_range2d<int>& r, bool aovs, Partial& acc) {
+                 int x0, int y0, const tbb::blocked_range2d<int>& r, bool aovs, Partial& acc) {
     thread_local std::vector<Ray> rays;
     thread_local std::vector<Trace> traces;
     const int per_pixel = pixel_ray_count(f, aovs);
@@ -33,7 +33,7 @@ void render_tile(const Program& prog, const Frame& f, const MarchParams& mp, con
     size_t k = 0;
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
         for (int x = r.cols().begin(); x < r.cols().end(); ++x)
-            for (int s = 0; s < per_pixel; ++s) rays[k++] = pixel_ray(f, x, y, s);
+            for (int s = 0; s < per_pixel; ++s) rays[k++] = pixel_ray(f, x0 + x, y0 + y, s);
     trace_batch(prog, mp, rays.data(), int(n), traces.data());
 
     k = 0;
@@ -55,7 +55,7 @@ void render_tile(const Program& prog, const Frame& f, const MarchParams& mp, con
 RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderSettings& settings,
                        const image::View& out, const CpuOptions& opt) {
     const Frame f = make_frame(prog, settings);
-    check_view(settings, out);
+    check_region(settings, out, opt.x0, opt.y0);
     tbb::combinable<Partial> partial;
     const bool aovs = out.wants_aovs();
     const int tile = std::max(1, opt.tile);
@@ -63,7 +63,7 @@ RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderS
 
     auto body = [&](const tbb::blocked_range2d<int>& r) {
         if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) return;
-        render_tile(prog, f, mp, out, r, aovs, partial.local());
+        render_tile(prog, f, mp, out, opt.x0, opt.y0, r, aovs, partial.local());
         if (opt.pixels_done)
             opt.pixels_done->fetch_add(std::int64_t(r.rows().size()) * r.cols().size(),
                                        std::memory_order_relaxed);

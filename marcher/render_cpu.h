@@ -18,6 +18,10 @@ struct CpuOptions {
     int tile = 16;                                    // tile side in pixels
     std::atomic<std::int64_t>* pixels_done = nullptr; // progress, if wanted
     const std::atomic<bool>* cancel = nullptr;        // stops at the next tile when set
+    // The view's top-left pixel in the settings' image. A view smaller than the image is a
+    // region of it (a crop): each pixel gets the rays and jitter it has in the whole image,
+    // so a crop is bit-identical to that part of a full render.
+    int x0 = 0, y0 = 0;
 };
 
 struct RenderStats {
@@ -31,8 +35,8 @@ struct RenderStats {
     double mrays_per_second() const { return seconds > 0.0 ? double(rays) / seconds * 1e-6 : 0.0; }
 };
 
-// Renders `settings` (size, spp, seed) of the compiled scene into `out`, whose size must be
-// the settings' (std::invalid_argument otherwise).
+// Renders `settings` (size, spp, seed) of the compiled scene into `out`, which must be the
+// settings' size, or a region of it at (opt.x0, opt.y0) (std::invalid_argument otherwise).
 RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderSettings& settings,
                        const image::View& out, const CpuOptions& opt = {});
 

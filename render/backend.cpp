@@ -62,12 +62,18 @@ Outcome render_cpu(const scene::Scene& s, const Request& req) {
     const auto prog = compile(s, req);
     Outcome out;
     out.compiled = prog->options;
-    out.image = image::AovImage(s.image.width, s.image.height, req.aovs);
+    const Crop region = req.crop.value_or(Crop{0, 0, s.image.width, s.image.height});
+    out.image = image::AovImage(region.width, region.height, req.aovs);
     const image::View v = image::view_of(out.image);
     marcher::CpuOptions opt;
     opt.threads = req.threads, opt.tile = req.tile, opt.pixels_done = req.pixels_done,
-    opt.cancel = req.cancel;
-    const marcher::RenderStats st = marcher::render_cpu(*prog, req.march, s.image, v, opt);
+    opt.cancel = req.cancel, opt.x0 = region.x, opt.y0 = region.y;
+    marcher::RenderStats st;
+    try {
+        st = marcher::render_cpu(*prog, req.march, s.image, v, opt);
+    } catch (const std::invalid_argument& e) {
+        throw Unsupported(s.source + ": " + e.what());
+    }
     out.seconds = st.seconds, out.rays = st.rays, out.mean_steps = st.mean_steps();
     out.max_steps = st.max_steps, out.cancelled = st.cancelled;
     return out;
@@ -173,10 +179,14 @@ Outcome render_scene(const scene::Scene& described, const Request& req) {
     if (req.image) resized = described, resized.image = *req.image;
     const scene::Scene& s = req.image ? resized : described;
     try {
-        check_memory(s.image.width, s.image.height, req.aovs, available_bytes());
+        check_memory(req.crop ? req.crop->width : s.image.width,
+                     req.crop ? req.crop->height : s.image.height, req.aovs, available_bytes());
     } catch (const std::runtime_error& e) {
         throw Unsupported(s.source + ": " + e.what());
     }
+    if (req.crop && req.backend != Backend::Cpu && req.backend != Backend::Auto)
+        throw Unsupported(std::string("a crop is rendered by the cpu backend only, not ") +
+                          backend_name(req.backend));
     switch (req.backend) {
     case Backend::Cpu:
         return render_cpu(s, req);
@@ -190,7 +200,10 @@ Outcome render_scene(const scene::Scene& described, const Request& req) {
         return render_blender(s, req);
     default: {
         std::string why;
-        if (cuda_available(&why)) return render_cuda(s, req);
+        if (req.crop)
+            why = "a crop";
+        else if (cuda_available(&why))
+            return render_cuda(s, req);
         Outcome out = render_cpu(s, req);
         out.note = why + ": rendered on the CPU";
         return out;

@@ -23,6 +23,11 @@ enum class Backend { Cpu, Embree, Cuda, Auto, Povray, Blender };
 Backend parse_backend(const std::string& name);
 const char* backend_name(Backend b);
 
+// A region of the image in its pixels: top-left corner and size.
+struct Crop {
+    int x = 0, y = 0, width = 0, height = 0;
+};
+
 struct Request {
     Backend backend = Backend::Cpu;
     // The render settings (size, spp, seed); the scene file's own when empty.
@@ -35,6 +40,9 @@ struct Request {
     int tile = 16;
     int block_x = 8, block_y = 8; // CUDA thread block
     bool aovs = false;
+    // Render only this region (the image is its size; each pixel as in the whole image). The
+    // CPU marcher alone renders regions; other backends throw Unsupported, and auto uses the CPU.
+    std::optional<Crop> crop;
     std::atomic<std::int64_t>* pixels_done = nullptr;
     const std::atomic<bool>* cancel = nullptr;
 };

@@ -4,21 +4,27 @@
 #include "experiments/cli/march_options.h"
 #include "experiments/cli/option_checks.h"
 #include "experiments/cli/progress.h"
+#include "experiments/cli/usage_error.h"
 #include "experiments/common/run_info.h"
+#include "experiments/common/text_file.h"
 #include "image/image_file.h"
 #include "render/backend.h"
 #include "scenes/loader.h"
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
+#include <unistd.h>
 
 namespace {
 
 struct RenderArgs {
     std::string scene;
     std::vector<std::string> outputs;
+    std::string stats_json; // the summary as JSON, if wanted
+    std::vector<int> crop;  // X, Y, W, H, if given
     cli::ImageOptions image;
     int threads = 0;
     int tool_timeout_s = 600; // POV-Ray and Blender
@@ -34,7 +40,23 @@ extern "C" void on_signal(int) {
     g_cancel.store(true);
 }
 
+// " (crop 64x32 at 10,20)" for the summary line.
+std::string crop_note(const std::optional<render::Crop>& c) {
+    if (!c) return "";
+    return " (crop " + std::to_string(c->width) + "x" + std::to_string(c->height) + " at " +
+           std::to_string(c->x) + "," + std::to_string(c->y) + ")";
+}
+
+// Throws CommandError unless a file can be created at `path` (its folder exists, writable).
+void check_text_writable(const std::string& path, const char* option) {
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    const std::string folder = dir.empty() ? "." : dir.string();
+    if (!std::filesystem::is_directory(folder) || ::access(folder.c_str(), W_OK) != 0)
+        throw CommandError(std::string(option) + " " + path + ": cannot write into " + folder);
+}
+
 void run_render(const RenderArgs& a, const Invocation& inv) {
+    if (!a.stats_json.empty()) check_text_writable(a.stats_json, "--stats-json");
     bool want_aovs = false;
     for (const auto& out : a.outputs) {
         try {
@@ -53,6 +75,18 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     }
     // The render settings: the scene file's, with the command line's overrides.
     const scene::ImageSettings image = a.image.apply(desc.image);
+    std::optional<render::Crop> crop;
+    if (!a.crop.empty()) {
+        crop = render::Crop{a.crop[0], a.crop[1], a.crop[2], a.crop[3]};
+        if (crop->width < 1 || crop->height < 1 || crop->x + crop->width > image.width ||
+            crop->y + crop->height > image.height)
+            throw CommandError(
+                "--crop " + std::to_string(crop->x) + "," + std::to_string(crop->y) + "," +
+                    std::to_string(crop->width) + "," + std::to_string(crop->height) +
+                    ": expected a region of at least 1x1 inside the " +
+                    std::to_string(image.width) + "x" + std::to_string(image.height) + " image",
+                cli::kUsageExit);
+    }
 
     std::atomic<std::int64_t> done{0};
     render::Request req;
@@ -69,13 +103,17 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         throw CommandError("--block " + a.block +
                            ": expected WxH with 1 to 1024 threads, e.g. 8x8");
     req.aovs = want_aovs;
+    req.crop = crop;
     req.pixels_done = &done;
     req.cancel = &g_cancel;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     render::Outcome result;
     try {
-        ProgressBar bar(done, std::int64_t(image.width) * image.height, !a.quiet);
+        ProgressBar bar(done,
+                        crop ? std::int64_t(crop->width) * crop->height
+                             : std::int64_t(image.width) * image.height,
+                        !a.quiet);
         result = render::render_scene(desc, req);
     } catch (const render::Unsupported& e) {
         throw CommandError(e.what());
@@ -90,6 +128,9 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                              {"spp", image.spp},  {"seed", image.seed},   {"backend", a.backend},
                              {"threads", threads}};
     params["backend_used"] = render::backend_name(result.used);
+    if (crop)
+        params["crop"] = {
+            {"x", crop->x}, {"y", crop->y}, {"width", crop->width}, {"height", crop->height}};
     if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda) {
         params["preset"] = a.march.preset;
         params["march"] = run_info::to_json(req.march);
@@ -108,10 +149,30 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
             throw CommandError(e.what());
         }
     }
-    if (a.quiet) return;
     const double mrays = result.seconds > 0.0 ? double(result.rays) / result.seconds * 1e-6 : 0.0;
-    std::printf("%s: %dx%d, %d spp, %.3f s, %.2f Mrays/s", a.scene.c_str(), image.width,
-                image.height, image.spp, result.seconds, mrays);
+    if (!a.stats_json.empty()) {
+        nlohmann::json stats = {{"command", run_info::command_line(inv.argc, inv.argv)},
+                                {"build", run_info::build_json()},
+                                {"host", run_info::host_description()},
+                                {"date", run_info::utc_now()},
+                                {"parameters", params},
+                                {"outputs", a.outputs},
+                                {"seconds", result.seconds},
+                                {"rays", result.rays},
+                                {"mrays_per_second", mrays}};
+        if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda)
+            stats["steps_per_ray"] = {{"mean", result.mean_steps}, {"max", result.max_steps}};
+        if (result.used == render::Backend::Cuda) stats["kernel_ms"] = result.kernel_ms;
+        if (!result.note.empty()) stats["note"] = result.note;
+        try {
+            text_file::write_atomically(a.stats_json, stats.dump(2) + "\n");
+        } catch (const std::runtime_error& e) {
+            throw CommandError(e.what());
+        }
+    }
+    if (a.quiet) return;
+    std::printf("%s: %dx%d%s, %d spp, %.3f s, %.2f Mrays/s", a.scene.c_str(), image.width,
+                image.height, crop_note(crop).c_str(), image.spp, result.seconds, mrays);
     if (!result.note.empty()) std::fprintf(stderr, "marchlab: %s\n", result.note.c_str());
     if (result.used == render::Backend::Cpu)
         std::printf(", steps/ray mean %.1f max %d (cpu, %d threads, %s preset)\n",
@@ -135,6 +196,16 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
                     "Output file(s): .png (colour) or .exr (all channels); repeat for several")
         ->required();
     cli::add_image_options(cmd, args->image);
+    cmd->add_option("--crop", args->crop,
+                    "Render only the region X,Y,W,H (pixels of the whole image, top-left corner "
+                    "and size; each pixel as in the whole image; cpu backend)")
+        ->delimiter(',')
+        ->expected(4)
+        ->type_name("X,Y,W,H")
+        ->check(cli::int_range(0, 32768));
+    cmd->add_option("--stats-json", args->stats_json,
+                    "Also write the summary (timings, rays, steps, parameters, provenance) as "
+                    "JSON to this file");
     cmd->add_option("--tool-timeout", args->tool_timeout_s,
                     "Seconds POV-Ray or Blender may run before it is stopped with an error")
         ->check(cli::int_range(1, 86400))

@@ -107,9 +107,13 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
         // CLI11: "--width: 1 required INT missing" or "Expected exactly 1 arguments to ...".
         const std::string what = e.what();
         const size_t colon = what.find(':');
-        msg = where + (what.rfind("--", 0) == 0 && colon != std::string::npos
-                           ? what.substr(0, colon) + ": expected a value after it"
-                           : what);
+        const std::string name = what.substr(0, colon);
+        const CLI::Option* o = colon == std::string::npos ? nullptr : cmd.get_option_no_throw(name);
+        const int n = o ? o->get_items_expected_min() : 1;
+        msg = where + (o ? name + ": expected " +
+                               (n > 1 ? std::to_string(n) + " values, " + o->get_type_name()
+                                      : std::string("a value after it"))
+                         : what);
     } else
         msg = where + e.what();
     std::fflush(stdout);

@@ -8,8 +8,10 @@
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 namespace {
 const std::string kBin = test::kMarchlabBinary;
@@ -138,5 +140,44 @@ TEST_CASE("a hung POV-Ray or Blender is stopped at --tool-timeout, naming the pr
         CHECK(r.status == 1);
         CHECK(r.output.find(std::string(program) + ": timed out after 1 s") != std::string::npos);
         CHECK_FALSE(std::filesystem::exists(out));
+    }
+}
+
+TEST_CASE("--crop writes the region alone, --stats-json the summary", "[cli]") {
+    test::TempDir dir;
+    const std::string base = kBin + " render " + kScene + " --width 40 --height 30 --spp 1 -q";
+    REQUIRE(test::run_command(base + " -o " + dir.file("whole.exr")).status == 0);
+    const auto r = test::run_command(base + " --crop 8,4,16,10 -o " + dir.file("crop.exr") +
+                                     " --stats-json " + dir.file("stats.json"));
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    const image::AovImage whole = image::read_image(dir.file("whole.exr"));
+    const image::AovImage crop = image::read_image(dir.file("crop.exr"));
+    REQUIRE(crop.width == 16);
+    REQUIRE(crop.height == 10);
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 16; ++x) {
+            const size_t c = size_t(y) * 16 + x, w = size_t(y + 4) * 40 + (x + 8);
+            REQUIRE(crop.z[c] == whole.z[w]);
+            REQUIRE(crop.rgb[3 * c] == whole.rgb[3 * w]);
+        }
+    std::ifstream js(dir.file("stats.json"));
+    const auto stats = nlohmann::json::parse(js);
+    CHECK(stats["rays"] == 16 * 10);
+    CHECK(stats["parameters"]["crop"]["width"] == 16);
+    CHECK(stats["parameters"]["width"] == 40);
+    CHECK(stats["steps_per_ray"]["mean"].get<double>() > 0.0);
+    CHECK(stats["command"].get<std::string>().find("--crop 8,4,16,10") != std::string::npos);
+
+    // A region outside the image, or a crop on a backend that renders whole images, is refused
+    // and writes nothing.
+    for (const char* bad : {" --crop 30,0,16,10", " --crop 0,0,16,10 --backend embree"}) {
+        const auto b = test::run_command(base + bad + " -o " + dir.file("bad.png") +
+                                         " --stats-json " + dir.file("bad.json"));
+        CAPTURE(bad, b.output);
+        CHECK(b.status != 0);
+        CHECK(std::count(b.output.begin(), b.output.end(), '\n') == 1);
+        CHECK_FALSE(std::filesystem::exists(dir.file("bad.png")));
+        CHECK_FALSE(std::filesystem::exists(dir.file("bad.json")));
     }
 }

@@ -104,6 +104,31 @@ TEST_CASE("1 and 2 threads give bit-identical images and AOVs", "[render]") {
     CHECK(sa.rays == 48 * 40 * 4);
 }
 
+TEST_CASE("a crop is that region of the whole render, bit for bit", "[render]") {
+    const auto prog = test::compile_surfaces(kMixed, 48, 40, 3);
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    const marcher::RenderSettings settings{48, 40, 3, 5};
+    Planes whole(48, 40), crop(13, 9);
+    marcher::render_cpu(*prog, mp, settings, whole.view());
+    marcher::CpuOptions at;
+    at.x0 = 30, at.y0 = 17, at.tile = 4; // a region whose tiles do not line up with the image's
+    const auto st = marcher::render_cpu(*prog, mp, settings, crop.view(), at);
+    CHECK(st.rays == 13 * 9 * 3);
+    for (int y = 0; y < crop.h; ++y)
+        for (int x = 0; x < crop.w; ++x) {
+            CAPTURE(x, y);
+            const size_t c = crop.at(x, y), w = whole.at(at.x0 + x, at.y0 + y);
+            for (int k = 0; k < 3; ++k) REQUIRE(crop.rgb[3 * c + k] == whole.rgb[3 * w + k]);
+            REQUIRE(crop.z[c] == whole.z[w]);
+            REQUIRE(crop.id[c] == whole.id[w]);
+            REQUIRE(crop.steps[c] == whole.steps[w]);
+        }
+    // A region reaching past the image is refused.
+    at.x0 = 40;
+    CHECK_THROWS_AS(marcher::render_cpu(*prog, mp, settings, crop.view(), at),
+                    std::invalid_argument);
+}
+
 TEST_CASE("the batched renderer equals render_pixel, the GPU kernel's path, bit for bit",
           "[render]") {
     const auto prog = test::compile_surfaces(kMixed, 24, 20, 3);
