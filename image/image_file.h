@@ -3,9 +3,8 @@
 // partial one. No NaN or infinity is ever written (write_image refuses the image instead).
 //
 // File layout: PNG holds the colour alone (8 bits, values as rendered, clamped to [0, 1], no
-// transfer curve, as in the paper). EXR holds the channels below (OpenEXR keeps them sorted by
-// name: readers find them by name), ZIP-compressed,
-// with the metadata as string attributes:
+// transfer curve, as in the paper). EXR holds the channels below, ZIP-compressed, with the
+// metadata as string attributes (OpenEXR keeps channels sorted by name: read them by name):
 //
 //   group   channels          what                                        type
 //   RGB     R, G, B           mean colour over the pixel's samples        float, or half
@@ -18,14 +17,14 @@
 // By default (write_image without options) every group is written as 32-bit float. WriteOptions
 // choose the groups (ExrChannels) and whether colour and normals are 16-bit half floats
 // (`exr_half`): half keeps 11 significant bits, so a normal moves by at most 2^-12 per
-// component (under 0.02 degrees) and a colour in [0, 1] by at most 2^-12. Z, mask, steps and id
+// component (under 0.03 degrees) and a colour in [0, 1] by at most 2^-12. Z, mask, steps and id
 // stay 32-bit float whatever `exr_half` says: a miss's Z (1e10) is beyond half's range (65504)
 // and depth needs more than 11 bits; steps and id are counts and labels that must stay exact
 // (half holds integers exactly only up to 2048), and mask goes with them.
 //
-// All OpenImageIO use is in a module, marchlab_image_io.so, that write_image and read_image
-// load the first time they need it (OpenImageIO loads ~260 shared libraries, 0.4 s of every
-// start otherwise); file_kind and check_writable never load it. It is looked up, first found:
+// All of this layer's OpenImageIO use is in a module, marchlab_image_io.so, that write_image and
+// read_image load the first time they need it (OpenImageIO loads ~260 shared libraries, 0.4 s of
+// every start otherwise); file_kind and check_writable never load it. It is looked up, first found:
 //   - $MARCHLAB_IMAGE_IO, the module's path, when set (then nothing else is tried);
 //   - beside the running program (a build tree: marchlab, the benchmarks);
 //   - in <libdir>/marchlab/ of an installed program (bin/marchlab finds ../lib/marchlab/...);
