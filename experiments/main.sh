@@ -36,28 +36,27 @@ done
 } > "$out/README.md"
 echo "main: wrote $out/README.md"
 
-# Validation against Embree: the precise preset (with the accuracy floors as thresholds), the
-# paper's preset (recorded, not required), and the epsilon experiment.
+# Validation against Embree: the precise preset (judged by --floors, the documented accuracy
+# floors), the paper's preset (recorded, not judged), and the epsilon experiment.
 analytic="scenes/spheres.json scenes/primitives.json scenes/csg.json scenes/boxes.json"
 ./build/marchlab validate $analytic --width 512 --height 512 --preset precise --out results/validation/precise \
-  --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
+  --floors
 ./build/marchlab validate $analytic --width 512 --height 512 --preset paper --out results/validation/paper
 bash experiments/validate/epsilon_sweep.sh build 256
 # The same scenes against POV-Ray's own trace() distances and shading (reference/povray/), and
 # all four renderers pairwise, Blender's meshes judged by their tessellation bound
 # (reference/blender/); then POV-Ray's isosurfaces where no exact form exists.
 ./build/marchlab validate $analytic --width 256 --height 256 --preset precise --reference povray \
-  --out results/validation/povray
+  --out results/validation/povray --floors
 ./build/marchlab validate $analytic --width 256 --height 256 --preset precise \
   --references embree,povray,blender --out results/validation/four_way \
   --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
 ./build/marchlab validate scenes/smooth.json tests/data/perturbed.json --width 256 --height 256 \
-  --preset precise --references povray --out results/validation/isosurface \
-  --max-mask-percent 0.1 --max-dz-p99 1e-4
+  --preset precise --references povray --out results/validation/isosurface --floors
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md
-./build/marchlab figures --out results/figures
+./build/marchlab figures --scenes scenes --out results/figures
 
 # Every scene against its golden image (a regression fails the main job), and the record of
 # bad inputs and faults (with the sanitizer build's fuzzer when tests/run.sh has built it).

@@ -196,7 +196,7 @@ add_test(NAME validate_canonical_scenes_precise
          COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
                  scenes/boxes.json --width 512 --height 512 --preset precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-precise
-                 --max-mask-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
+                 --max-mask-percent 0.1 --max-id-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
 

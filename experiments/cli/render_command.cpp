@@ -1,5 +1,6 @@
 #include "experiments/cli/render_command.h"
 
+#include "experiments/cli/check_command.h"
 #include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
 #include "experiments/cli/option_checks.h"
@@ -9,6 +10,7 @@
 #include "experiments/common/text_file.h"
 #include "image/image_file.h"
 #include "render/backend.h"
+#include "render/scene_check.h"
 #include "scenes/loader.h"
 
 #include <csignal>
@@ -24,7 +26,9 @@ struct RenderArgs {
     std::string scene;
     std::vector<std::string> outputs;
     std::string stats_json; // the summary as JSON, if wanted
-    std::vector<int> crop;  // X, Y, W, H, if given
+    std::string exr_channels = "all";
+    bool exr_half = false;
+    std::vector<int> crop; // X, Y, W, H, if given
     cli::ImageOptions image;
     int threads = 0;
     int tool_timeout_s = 600; // POV-Ray and Blender
@@ -57,11 +61,19 @@ void check_text_writable(const std::string& path, const char* option) {
 
 void run_render(const RenderArgs& a, const Invocation& inv) {
     if (!a.stats_json.empty()) check_text_writable(a.stats_json, "--stats-json");
+    image::WriteOptions write;
+    try {
+        write.exr_channels = image::parse_exr_channels(a.exr_channels);
+    } catch (const image::ImageError& e) {
+        throw CommandError(std::string("--exr-channels: ") + e.what(), cli::kUsageExit);
+    }
+    write.exr_half = a.exr_half;
     bool want_aovs = false;
     for (const auto& out : a.outputs) {
         try {
             image::check_writable(out);
-            want_aovs |= image::file_kind(out) == image::FileKind::Exr;
+            want_aovs |=
+                image::file_kind(out) == image::FileKind::Exr && write.exr_channels.any_aov();
         } catch (const image::ImageError& e) {
             throw CommandError(e.what());
         }
@@ -104,6 +116,9 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                            ": expected WxH with 1 to 1024 threads, e.g. 8x8");
     req.aovs = want_aovs;
     req.crop = crop;
+    // The warnings `marchlab check` gives (a camera inside a solid, a vfov in radians...),
+    // before the time is spent; printed under -q too.
+    print_scene_warnings(render::scene_warnings(desc, image, render::check_options(req)));
     req.pixels_done = &done;
     req.cancel = &g_cancel;
     std::signal(SIGINT, on_signal);
@@ -128,6 +143,9 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                              {"spp", image.spp},  {"seed", image.seed},   {"backend", a.backend},
                              {"threads", threads}};
     params["backend_used"] = render::backend_name(result.used);
+    if (want_aovs || write.exr_half || !(write.exr_channels == image::ExrChannels{}))
+        params["exr"] = {{"channels", image::to_string(write.exr_channels)},
+                         {"half", write.exr_half}};
     if (crop)
         params["crop"] = {
             {"x", crop->x}, {"y", crop->y}, {"width", crop->width}, {"height", crop->height}};
@@ -144,7 +162,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                                   {"marchlab:seconds", std::to_string(result.seconds)}};
     for (const auto& out : a.outputs) {
         try {
-            image::write_image(result.image, out, meta);
+            image::write_image(result.image, out, meta, write);
         } catch (const image::ImageError& e) {
             throw CommandError(e.what());
         }
@@ -192,8 +210,10 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
                                                  "(colour and AOVs: Z, normal, mask, steps, id)");
     cmd->add_option("scene", args->scene, "Scene file (JSON; format in scenes/README.md)")
         ->required();
-    cmd->add_option("-o,--output", args->outputs,
-                    "Output file(s): .png (colour) or .exr (all channels); repeat for several")
+    cmd->add_option(
+           "-o,--output", args->outputs,
+           "Output file(s): .png (colour) or .exr (colour and AOVs, --exr-channels); repeat "
+           "for several")
         ->required();
     cli::add_image_options(cmd, args->image);
     cmd->add_option("--crop", args->crop,
@@ -203,6 +223,13 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
         ->expected(4)
         ->type_name("X,Y,W,H")
         ->check(cli::int_range(0, 32768));
+    cmd->add_option("--exr-channels", args->exr_channels,
+                    "Channel groups an EXR holds, comma-separated: RGB, Z, N, mask, steps, id, "
+                    "or all")
+        ->capture_default_str();
+    cmd->add_flag("--exr-half", args->exr_half,
+                  "Write an EXR's colour and normals as 16-bit half floats (Z, mask, steps "
+                  "and id stay 32-bit: they need every bit)");
     cmd->add_option("--stats-json", args->stats_json,
                     "Also write the summary (timings, rays, steps, parameters, provenance) as "
                     "JSON to this file");
