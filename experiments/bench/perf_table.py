@@ -434,7 +434,7 @@ def main():
               f"{m:.2f} against {e:.2f} Mrays/s, {r:.2f}x: **"
               f"{'meets' if r >= 1 else 'does not meet'}** the floor of at least Embree's rate.")
     w("")
-    w(f"Anchor for comparison, quoted from the project's design notes (`shared/DESIGN.md`), not "
+    w(f"Anchor for comparison, quoted from the project's design notes (kept outside this repository), not "
       f"measured here: the paper authors' straightforward serial code (double precision, "
       f"virtual dispatch) takes about {ANCHOR_AUTHORS_SERIAL_S:g} s for this scene at 1024², "
       "8 spp on one core of this machine class.")

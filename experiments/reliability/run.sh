@@ -48,6 +48,15 @@ secs=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 row "32768 x 32768 with an EXR (AOVs): more than this machine's memory" 1 \
   "exit $rc after $secs s: \`${r//$'\n'/ }\`$([[ -e $tmp/a.exr ]] && echo ', OUTPUT WRITTEN')"
 
+# 2b. Command-line errors: one line naming the option, the value and the rule, exit 2.
+for args in "render scenes/spheres.json -o $tmp/c.png --sp 4" \
+  "render scenes/spheres.json -o $tmp/c.png --spp 100000" \
+  "render scenes/spheres.json -o $tmp/c.png --eps -1" "render scenes/spheres.json" "rendr"; do
+  r=$("$bin" $args 2>&1); rc=$?
+  row "command line \`marchlab ${args//$tmp/TMP}\`" 1 \
+    "exit $rc: \`${r//$'\n'/ }\`$([[ -e $tmp/c.png ]] && echo ', OUTPUT WRITTEN')"
+done
+
 # 3. Unwritable outputs, before any rendering (a 4096^2, 64 spp Mandelbulb would take minutes).
 echo x > "$tmp/file"
 what=("a missing directory" "a file where the directory should be" "a directory" \

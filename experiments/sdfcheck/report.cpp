@@ -72,7 +72,7 @@ std::string to_markdown(const std::vector<Result>& results, const Provenance& p)
   crossings; no tessellation), smooth CSG numerically on the function's own zero set. The
   numeric truth's error is measured by running it on the hard operations against the exact
   truth (truth error column); it can only over-state the distance.
-- Rows documented "-" are the paper's formulas (errata in shared/DESIGN.md), not marcher code:
+- Rows documented "-" are the paper's printed formulas (its errata; marcher/sdf.h says what is wrong with each), not marcher code:
   they are reported for the record and never fail the check.
 )";
     return md;

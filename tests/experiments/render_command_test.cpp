@@ -143,7 +143,7 @@ TEST_CASE("a hung POV-Ray or Blender is stopped at --tool-timeout, naming the pr
     }
 }
 
-TEST_CASE("--crop writes the region alone, --stats-json the summary", "[cli]") {
+TEST_CASE("a crop writes the region alone, and stats-json the summary", "[cli]") {
     test::TempDir dir;
     const std::string base = kBin + " render " + kScene + " --width 40 --height 30 --spp 1 -q";
     REQUIRE(test::run_command(base + " -o " + dir.file("whole.exr")).status == 0);
