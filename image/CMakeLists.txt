@@ -7,9 +7,10 @@ target_include_directories(marchlab_image PUBLIC ${PROJECT_SOURCE_DIR})
 if(NOT MARCHLAB_MINIMAL)
   include(GNUInstallDirs)
 
-  # The OpenImageIO codecs, in a module that image_file.cpp loads on first use: linked into a
-  # program, OpenImageIO's ~260 libraries cost every start 0.4 s (image_file.h). Beside the
-  # programs of the build tree (marchlab, the benchmarks), in <libdir>/marchlab/ when installed.
+  # The OpenImageIO codecs and raster.h's operations, in a module that image_file.cpp loads on
+  # first use: linked into a program, OpenImageIO's ~260 libraries cost every start 0.4 s
+  # (image_file.h). Beside the programs of the build tree (marchlab, the benchmarks), in
+  # <libdir>/marchlab/ when installed.
   add_library(marchlab_image_io MODULE image_io_module.cpp)
   target_include_directories(marchlab_image_io PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(marchlab_image_io PRIVATE OpenImageIO::OpenImageIO)
@@ -33,11 +34,12 @@ const char* const kBuildTreeModule = \"$<TARGET_FILE:marchlab_image_io>\";
 } // namespace image::io_module
 ")
 
-  add_library(marchlab_image_file STATIC image_file.cpp
+  add_library(marchlab_image_file STATIC image_file.cpp raster.cpp
               ${CMAKE_CURRENT_BINARY_DIR}/image_io_location.cpp)
-  # OpenImageIO as an interface dependency only, for the libraries that still call it
-  # themselves (reference/blender, experiments/validate and regress, tests/experiments): with
-  # --as-needed (cmake/build_speed.cmake) a program loads it only when its own code uses it.
+  # OpenImageIO as an interface dependency only, for the test programs that check files
+  # through it directly (tests/experiments): no library of marchlab calls it outside the
+  # module, and with --as-needed (cmake/build_speed.cmake) a program loads it only when its
+  # own code uses it.
   target_link_libraries(marchlab_image_file PUBLIC marchlab_image PRIVATE ${CMAKE_DL_LIBS}
                         INTERFACE OpenImageIO::OpenImageIO)
   # Every program that writes or reads an image needs the module built.

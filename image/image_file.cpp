@@ -94,11 +94,8 @@ Loaded load_module() {
     return loaded;
 }
 
-// Loaded on first use (thread-safe); a failure is remembered and reported on every call.
 const io_module::Table& module(const std::string& path) {
-    static const Loaded loaded = load_module();
-    if (!loaded.table) throw ImageError(path + ": " + loaded.error);
-    return *loaded.table;
+    return io_module::table(path);
 }
 
 // ---- Channels -----------------------------------------------------------------------------
@@ -205,6 +202,13 @@ io_module::Pixels channels_of(const AovImage& img, const std::string& path, bool
 }
 
 } // namespace
+
+// Loaded on first use (thread-safe); a failure is remembered and reported on every call.
+const io_module::Table& io_module::table(const std::string& what) {
+    static const Loaded loaded = load_module();
+    if (!loaded.table) throw ImageError(what + ": " + loaded.error);
+    return *loaded.table;
+}
 
 FileKind file_kind(const std::string& path) {
     const std::string ext = lower_extension(path);

@@ -1,6 +1,8 @@
-// marchlab_image_io.so: PNG and EXR through OpenImageIO, behind the table of image_io_module.h.
+// marchlab_image_io.so: PNG and EXR, and raster.h's operations, through OpenImageIO, behind the
+// table of image_io_module.h.
 #include "image/image_io_module.h"
 
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <exception>
@@ -64,7 +66,95 @@ bool read(const std::string& path, Pixels& out, std::string& error) try {
     return false;
 }
 
-constexpr Table kTable = {kAbiVersion, write, read};
+// A raster as an ImageBuf over its own values (no copy; written through by in-place operations).
+OIIO::ImageBuf wrap(const Raster& r) {
+    return OIIO::ImageBuf(OIIO::ImageSpec(r.width, r.height, r.channels, OIIO::TypeDesc::FLOAT),
+                          const_cast<float*>(r.values.data()));
+}
+
+// An operation's result into `out`; false with the message when it failed.
+bool take(const OIIO::ImageBuf& b, Raster& out, std::string& error) {
+    if (b.has_error() || !b.initialized()) {
+        error = b.has_error() ? b.geterror() : "no result";
+        return false;
+    }
+    const OIIO::ImageSpec& spec = b.spec();
+    out.width = spec.width, out.height = spec.height, out.channels = spec.nchannels;
+    out.values.assign(out.pixels() * size_t(out.channels), 0.0f);
+    if (!b.get_pixels(b.roi(), OIIO::TypeDesc::FLOAT, out.values.data())) {
+        error = b.geterror();
+        return false;
+    }
+    return true;
+}
+
+bool compare(const Raster& a, const Raster& b, float fail, float warn, Difference& out,
+             std::string& error) try {
+    // r.error is not looked at: OpenImageIO sets it whenever a value fails (raster.cpp has
+    // checked that the images match, the only real error).
+    const auto r = OIIO::ImageBufAlgo::compare(wrap(a), wrap(b), fail, warn);
+    out.mean_error = r.meanerror, out.rms_error = r.rms_error, out.max_error = r.maxerror;
+    out.psnr = r.PSNR;
+    out.max_x = r.maxx, out.max_y = r.maxy, out.max_channel = r.maxc;
+    out.warnings = static_cast<long long>(r.nwarn);
+    out.failures = static_cast<long long>(r.nfail);
+    return true;
+} catch (const std::exception& e) {
+    error = e.what();
+    return false;
+}
+
+bool arith(Arith op, const Raster& a, const Raster& b, float k, Raster& out,
+           std::string& error) try {
+    switch (op) {
+    case Arith::AbsoluteDifference:
+        return take(OIIO::ImageBufAlgo::absdiff(wrap(a), wrap(b)), out, error);
+    case Arith::Divide:
+        return take(OIIO::ImageBufAlgo::div(wrap(a), wrap(b)), out, error);
+    case Arith::MultiplyByConstant:
+        return take(OIIO::ImageBufAlgo::mul(wrap(a), k), out, error);
+    }
+    error = "unknown operation";
+    return false;
+} catch (const std::exception& e) {
+    error = e.what();
+    return false;
+}
+
+bool colour_map(const Raster& values, const std::string& map, Raster& out, std::string& error) try {
+    return take(OIIO::ImageBufAlgo::color_map(wrap(values), 0, map), out, error);
+} catch (const std::exception& e) {
+    error = e.what();
+    return false;
+}
+
+bool paste(Raster& dst, int x, int y, const Raster& src, std::string& error) try {
+    OIIO::ImageBuf d = wrap(dst);
+    if (!OIIO::ImageBufAlgo::paste(d, x, y, 0, 0, wrap(src))) {
+        error = d.geterror();
+        return false;
+    }
+    return true;
+} catch (const std::exception& e) {
+    error = e.what();
+    return false;
+}
+
+bool render_text(Raster& dst, int x, int y, const std::string& text, int size,
+                 const std::string& font, const std::vector<float>& colour,
+                 std::string& error) try {
+    OIIO::ImageBuf d = wrap(dst);
+    if (!OIIO::ImageBufAlgo::render_text(d, x, y, text, size, font, colour)) {
+        error = d.geterror();
+        return false;
+    }
+    return true;
+} catch (const std::exception& e) {
+    error = e.what();
+    return false;
+}
+
+constexpr Table kTable = {kAbiVersion, write, read, compare, arith, colour_map, paste, render_text};
 
 } // namespace
 } // namespace image::io_module

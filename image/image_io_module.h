@@ -1,14 +1,16 @@
-// The interface between image_file.cpp and marchlab_image_io.so, the module that holds all of
-// the image layer's OpenImageIO use (image_file.h says why and where it is looked up). Internal
-// to the image layer: callers use image_file.h.
+// The interface between image_file.cpp (and raster.cpp) and marchlab_image_io.so, the module
+// that holds all of the image layer's OpenImageIO use (image_file.h says why and where it is
+// looked up). Internal to the image layer: callers use image_file.h and raster.h.
 //
 // The module is loaded with dlopen and found by one C symbol, kEntryPoint, that returns its
 // table of functions. Both sides are built together, with the same compiler and flags, so the
 // table passes C++ types; a module from another build is refused by its ABI number. No
 // exception crosses the boundary: each function returns false with a message instead. The
-// module is plain codec work: image_file.cpp chooses the channels, checks every value and
-// renames the file into place.
+// module is plain codec work and ImageBufAlgo calls: image_file.cpp chooses the channels,
+// checks every value and renames the file into place; raster.cpp checks sizes.
 #pragma once
+
+#include "image/raster.h"
 
 #include <cstddef>
 #include <string>
@@ -18,7 +20,7 @@
 namespace image::io_module {
 
 // Raised whenever the table or the types it passes change.
-constexpr int kAbiVersion = 1;
+constexpr int kAbiVersion = 2;
 
 constexpr const char* kEntryPoint = "marchlab_image_io_table";
 
@@ -37,11 +39,26 @@ struct WriteRequest {
     std::vector<std::pair<std::string, std::string>> attributes;
 };
 
+// ImageBufAlgo's per-value arithmetic (raster.h).
+enum class Arith { AbsoluteDifference, Divide, MultiplyByConstant };
+
 struct Table {
     int abi_version;
     bool (*write)(const WriteRequest& request, std::string& error);
     // Every channel of the file's first subimage, widened to float.
     bool (*read)(const std::string& path, Pixels& out, std::string& error);
+    // raster.h's operations, on rasters of checked sizes.
+    bool (*compare)(const Raster& a, const Raster& b, float fail, float warn, Difference& out,
+                    std::string& error);
+    // b is used by the two-image operations, k by MultiplyByConstant.
+    bool (*arith)(Arith op, const Raster& a, const Raster& b, float k, Raster& out,
+                  std::string& error);
+    bool (*colour_map)(const Raster& values, const std::string& map, Raster& out,
+                       std::string& error);
+    bool (*paste)(Raster& dst, int x, int y, const Raster& src, std::string& error);
+    bool (*render_text)(Raster& dst, int x, int y, const std::string& text, int size,
+                        const std::string& font, const std::vector<float>& colour,
+                        std::string& error);
 };
 
 using EntryPoint = const Table* (*)();
@@ -52,5 +69,9 @@ using EntryPoint = const Table* (*)();
 extern const char* const kModuleFile;
 extern const char* const kInstalledDir;
 extern const char* const kBuildTreeModule;
+
+// The module's table, loaded on first use (image_file.cpp); throws ImageError, starting with
+// `what` (a file, or an operation), when it cannot be loaded.
+const Table& table(const std::string& what);
 
 } // namespace image::io_module

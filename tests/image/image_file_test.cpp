@@ -3,6 +3,7 @@
 // image_file.h says.
 #include "image/image_file.h"
 #include "image/image_io_module.h"
+#include "image/raster.h"
 #include "tests/support/run_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -373,6 +374,126 @@ TEST_CASE("read_channels gives named channels of any file as planes", "[image]")
     }
     CHECK_THROWS_WITH(image::read_channels(path, {"ViewLayer.Normal.X"}),
                       Catch::Matchers::Contains("has no channel ViewLayer.Normal.X"));
+}
+
+// ---- raster.h: OpenImageIO's operations through the module ---------------------------------
+
+TEST_CASE("compare_images gives OpenImageIO's error statistics, PSNR and failure counts",
+          "[image]") {
+    const image::Raster a(2, 2, 3, std::vector<float>(12, 0.5f));
+    image::Raster b = a;
+    const image::Difference same = image::compare_images(a, b, 0.01f, 0.01f);
+    CHECK(same.failures == 0);
+    CHECK(same.max_error == 0.0);
+    CHECK(std::isinf(same.psnr));
+
+    b.at(1, 0)[2] = 0.6f;   // one value of one pixel 0.1 off
+    b.at(0, 1)[0] = 0.505f; // and one 0.005 off: a warning, not a failure
+    const image::Difference d = image::compare_images(a, b, 0.05f, 0.001f);
+    CHECK(d.failures == 1);
+    CHECK(d.warnings == 2);
+    CHECK(d.max_error == Approx(0.1).epsilon(1e-6));
+    CHECK(d.max_x == 1);
+    CHECK(d.max_y == 0);
+    CHECK(d.max_channel == 2);
+    CHECK(d.mean_error == Approx(0.105 / 12).epsilon(1e-5));
+    // PSNR over values in [0, 1]: 20 log10(1 / rms error).
+    CHECK(d.psnr == Approx(20.0 * std::log10(1.0 / d.rms_error)).epsilon(1e-6));
+
+    CHECK_THROWS_WITH(image::compare_images(a, image::Raster(2, 3, 3), 1.0f, 1.0f),
+                      Catch::Matchers::Contains("images differ in size"));
+}
+
+TEST_CASE("absolute_difference, divide and multiply work value by value, 0 where b is 0",
+          "[image]") {
+    const image::Raster a(3, 1, 1, std::vector<float>{1.0f, 4.0f, 2.0f});
+    const image::Raster b(3, 1, 1, std::vector<float>{3.0f, 2.0f, 0.0f});
+    CHECK(image::absolute_difference(a, b).values == std::vector<float>{2.0f, 2.0f, 2.0f});
+    CHECK(image::divide(a, b).values == std::vector<float>{1.0f / 3.0f, 2.0f, 0.0f});
+    const image::Raster m = image::multiply(a, 0.5f);
+    CHECK(m.width == 3);
+    CHECK(m.height == 1);
+    CHECK(m.channels == 1);
+    CHECK(m.values == std::vector<float>{0.5f, 2.0f, 1.0f});
+    CHECK_THROWS_AS(image::divide(a, image::Raster(3, 1, 3)), image::ImageError);
+    CHECK_THROWS_WITH(image::Raster(2, 2, 1, std::vector<float>(3)),
+                      Catch::Matchers::Contains("holding 3 values"));
+}
+
+TEST_CASE("colour_map maps channel 0 through OpenImageIO's maps into colour", "[image]") {
+    const image::Raster unit(2, 1, 1, std::vector<float>{0.0f, 1.0f});
+    const image::Raster c = image::colour_map(unit, "inferno");
+    REQUIRE(c.channels == 3);
+    REQUIRE(c.values.size() == 6);
+    CHECK(c.at(0, 0)[0] < 0.05f); // inferno starts black
+    CHECK(c.at(0, 0)[1] < 0.05f);
+    CHECK(c.at(1, 0)[0] > 0.9f); // and ends pale yellow
+    CHECK(c.at(1, 0)[1] > 0.9f);
+    CHECK(c.at(1, 0)[2] < c.at(1, 0)[1]);
+    CHECK_THROWS_AS(image::colour_map(unit, "no such map"), image::ImageError);
+}
+
+TEST_CASE("paste copies into place and leaves out what falls outside", "[image]") {
+    const float grey[1] = {0.25f};
+    image::Raster dst(4, 3, 1, grey);
+    const image::Raster src(3, 2, 1, std::vector<float>{1, 2, 3, 4, 5, 6});
+    image::paste(dst, 2, 2, src); // only (0, 0) and (1, 0) of src land inside
+    const std::vector<float> expected = {0.25f, 0.25f, 0.25f, 0.25f, // row 0
+                                         0.25f, 0.25f, 0.25f, 0.25f, // row 1
+                                         0.25f, 0.25f, 1.0f,  2.0f};
+    CHECK(dst.values == expected);
+    image::paste(dst, 0, 0, src);
+    CHECK(dst.at(0, 0)[0] == 1.0f);
+    CHECK(dst.at(2, 1)[0] == 6.0f);
+    CHECK(dst.at(3, 1)[0] == 0.25f);
+    CHECK_THROWS_WITH(image::paste(dst, 0, 0, image::Raster(1, 1, 3)),
+                      Catch::Matchers::Contains("differ in channels"));
+}
+
+TEST_CASE("render_text draws in the given colour, and a missing font is an error", "[image]") {
+    const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    const float black[3] = {0, 0, 0};
+    image::Raster r(40, 20, 3, black);
+    if (std::filesystem::exists(font)) {
+        image::render_text(r, 2, 16, "Ag", 16, font, {1.0f, 0.5f, 0.0f});
+        int lit = 0;
+        for (int y = 0; y < r.height; ++y)
+            for (int x = 0; x < r.width; ++x) {
+                const float* p = r.at(x, y);
+                if (p[0] > 0.0f) {
+                    ++lit;
+                    CHECK(p[1] == Approx(0.5f * p[0]).margin(1e-6));
+                    CHECK(p[2] == 0.0f);
+                }
+            }
+        CHECK(lit > 20);
+    }
+    CHECK_THROWS_AS(image::render_text(r, 2, 16, "A", 16, "/no/such/font.ttf", {1, 1, 1}),
+                    image::ImageError);
+    CHECK_THROWS_WITH(image::render_text(r, 2, 16, "A", 16, font, {1, 1}),
+                      Catch::Matchers::Contains("2 colour values"));
+}
+
+TEST_CASE("write_png writes a 3-channel raster as write_image writes a colour", "[image]") {
+    test::TempDir dir;
+    const image::AovImage img = gradient(5, 4);
+    image::write_png(image::colour_of(img), dir.file("raster.png"));
+    image::write_image(img, dir.file("image.png"));
+    std::ifstream a(dir.file("raster.png"), std::ios::binary),
+        b(dir.file("image.png"), std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(a)), {}),
+        bytes_b((std::istreambuf_iterator<char>(b)), {});
+    CHECK(!bytes_a.empty());
+    CHECK(bytes_a == bytes_b);
+
+    image::Raster bad = image::colour_of(img);
+    bad.values[7] = std::nanf("");
+    CHECK_THROWS_WITH(image::write_png(bad, dir.file("nan.png")),
+                      Catch::Matchers::Contains("is NaN"));
+    CHECK_THROWS_WITH(image::write_png(image::Raster(2, 2, 1), dir.file("grey.png")),
+                      Catch::Matchers::Contains("from 3 channels, not 1"));
+    CHECK_THROWS_AS(image::write_png(image::colour_of(img), dir.file("x.exr")), image::ImageError);
+    CHECK(!std::filesystem::exists(dir.file("nan.png")));
 }
 
 // ---- The module: loaded on first use, found where image_file.h says --------------------------
