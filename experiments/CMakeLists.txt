@@ -38,7 +38,7 @@ add_subdirectory(sdfcheck)
 
 add_library(marchlab_regress STATIC regress/golden.cpp)
 target_include_directories(marchlab_regress PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_regress PUBLIC marchlab_image_file OpenImageIO::OpenImageIO)
+target_link_libraries(marchlab_regress PUBLIC marchlab_image_file)
 
 add_executable(marchlab cli/main.cpp cli/render_command.cpp cli/validate_command.cpp cli/figures_command.cpp
   cli/sdfcheck_command.cpp

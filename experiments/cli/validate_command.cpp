@@ -49,7 +49,7 @@ struct ValidateArgs {
 // An image of the report, to be written once every scene is done.
 struct NamedImage {
     std::string file; // inside the output folder
-    OIIO::ImageBuf image;
+    image::Raster image;
 };
 
 // "; --references povray can judge it (isosurface)": the references that take a scene that
@@ -138,7 +138,7 @@ validate::SceneResult validate_scene(const std::string& path, const scene::Scene
 
     // Row 1: every renderer's colour; row 2: where the marcher and the first reference hit,
     // then the marcher's |dZ| against each reference.
-    std::vector<OIIO::ImageBuf> colours, errors = {validate::mask_map(out[0].image, out[1].image)};
+    std::vector<image::Raster> colours, errors = {validate::mask_map(out[0].image, out[1].image)};
     std::vector<std::string> captions = {"marcher (" + a.march.preset + ")"},
                              error_captions = {"mask: marcher / " + names[1]};
     for (size_t i = 0; i < out.size(); ++i) colours.push_back(validate::colour(out[i].image));
@@ -174,9 +174,9 @@ void write_outputs(const std::string& dir, const std::vector<NamedImage>& images
         if (created.empty() && !fs::exists(p, ec)) added.push_back(p);
     };
     try {
-        for (const auto& [file, image] : images) {
+        for (const auto& [file, picture] : images) {
             note(fs::path(dir) / file);
-            validate::write_png(image, dir + "/" + file);
+            image::write_png(picture, dir + "/" + file);
         }
         note(fs::path(dir) / "summary.md");
         note(fs::path(dir) / "summary.json");

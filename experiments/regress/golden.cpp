@@ -1,26 +1,21 @@
 #include "experiments/regress/golden.h"
 
-#include "image/image_file.h"
-
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "image/raster.h"
 
 #include <algorithm>
 
 namespace regress {
 namespace {
 
-// A view of a plane of the image as an OIIO image (no copy).
-OIIO::ImageBuf wrap(const image::AovImage& img, const std::vector<float>& plane, int channels) {
-    return OIIO::ImageBuf(OIIO::ImageSpec(img.width, img.height, channels, OIIO::TypeDesc::FLOAT),
-                          const_cast<float*>(plane.data()));
+// A plane of the image (copied: the image layer's operations take rasters).
+image::Raster plane_of(const image::AovImage& img, const std::vector<float>& plane, int channels) {
+    return image::Raster(img.width, img.height, channels, plane);
 }
 
-// |Z - Z_golden| / Z_golden per pixel.
-OIIO::ImageBuf relative_depth_error(const image::AovImage& golden, const image::AovImage& current) {
-    const OIIO::ImageBuf zg = wrap(golden, golden.z, 1), zc = wrap(current, current.z, 1);
-    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(zc, zg);
-    return OIIO::ImageBufAlgo::div(diff, zg);
+// |Z - Z_golden| / Z_golden per pixel (0 where Z_golden is 0).
+image::Raster relative_depth_error(const image::AovImage& golden, const image::AovImage& current) {
+    const image::Raster zg = plane_of(golden, golden.z, 1), zc = plane_of(current, current.z, 1);
+    return image::divide(image::absolute_difference(zc, zg), zg);
 }
 
 } // namespace
@@ -34,19 +29,17 @@ Comparison compare(const image::AovImage& golden, const image::AovImage& current
         c.size_mismatch = c.failed = true;
         return c;
     }
-    const auto color =
-        OIIO::ImageBufAlgo::compare(wrap(current, current.rgb, 3), wrap(golden, golden.rgb, 3),
-                                    t.color_threshold, t.color_threshold);
-    c.color_failures = static_cast<long long>(color.nfail);
-    c.color_max = color.maxerror;
-    c.color_psnr = color.PSNR;
+    const image::Difference color = image::compare_images(
+        image::colour_of(current), image::colour_of(golden), t.color_threshold, t.color_threshold);
+    c.color_failures = color.failures;
+    c.color_max = color.max_error;
+    c.color_psnr = color.psnr;
 
-    const OIIO::ImageBuf rel = relative_depth_error(golden, current);
-    OIIO::ImageBuf zero(rel.spec());
-    OIIO::ImageBufAlgo::zero(zero);
-    const auto depth = OIIO::ImageBufAlgo::compare(rel, zero, t.z_relative, t.z_relative);
-    c.z_failures = static_cast<long long>(depth.nfail);
-    c.z_max_relative = depth.maxerror;
+    const image::Raster rel = relative_depth_error(golden, current);
+    const image::Raster zero(rel.width, rel.height, rel.channels);
+    const image::Difference depth = image::compare_images(rel, zero, t.z_relative, t.z_relative);
+    c.z_failures = depth.failures;
+    c.z_max_relative = depth.max_error;
 
     c.failed = c.color_fail_percent() > t.fail_percent || c.z_fail_percent() > t.fail_percent;
     return c;
@@ -59,14 +52,12 @@ void write_difference(const image::AovImage& golden, const image::AovImage& curr
         image::write_image(out, path);
         return;
     }
-    const OIIO::ImageBuf diff =
-        OIIO::ImageBufAlgo::absdiff(wrap(current, current.rgb, 3), wrap(golden, golden.rgb, 3));
-    OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::mul(diff, 0.5f / t.color_threshold);
-    scaled.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, out.rgb.data());
+    out.rgb = image::multiply(
+                  image::absolute_difference(image::colour_of(current), image::colour_of(golden)),
+                  0.5f / t.color_threshold)
+                  .values;
     if (golden.has_aovs() && current.has_aovs()) {
-        const OIIO::ImageBuf rel = relative_depth_error(golden, current);
-        std::vector<float> r(golden.pixels());
-        rel.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, r.data());
+        const std::vector<float> r = relative_depth_error(golden, current).values;
         for (size_t i = 0; i < r.size(); ++i)
             if (r[i] > t.z_relative)
                 out.rgb[3 * i] = 1.0f, out.rgb[3 * i + 1] = out.rgb[3 * i + 2] = 0.0f;

@@ -5,7 +5,7 @@
 // `fail_percent` % of its pixels fail. Depth is judged apart from colour, where it is most
 // sensitive to geometry: a pixel fails when |Z - Z_golden| / Z_golden > `z_relative` (a pixel
 // that changed between hit and miss fails, since misses store Z = 1e10), with the same
-// percentage. OpenImageIO's ImageBufAlgo computes both (compare, absdiff, div).
+// percentage. OpenImageIO's ImageBufAlgo computes both (compare, absdiff, div; image/raster.h).
 #pragma once
 
 #include "image/aov_image.h"

@@ -1,8 +1,7 @@
 #include "experiments/validate/compare.h"
 
+#include "image/raster.h"
 #include "reference/common/similarity.h"
-
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -92,11 +91,7 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         c.tessellation_relative = spread(tess);
     }
 
-    const OIIO::ImageSpec spec(a.width, a.height, 3, OIIO::TypeDesc::FLOAT);
-    const OIIO::ImageBuf ia(spec, const_cast<float*>(a.rgb.data()));
-    const OIIO::ImageBuf ib(spec, const_cast<float*>(b.rgb.data()));
-    const auto r = OIIO::ImageBufAlgo::compare(ia, ib, 1.0f, 1.0f);
-    c.psnr = r.PSNR;
+    c.psnr = image::compare_images(image::colour_of(a), image::colour_of(b), 1.0f, 1.0f).psnr;
     return c;
 }
 

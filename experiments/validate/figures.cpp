@@ -1,11 +1,8 @@
 #include "experiments/validate/figures.h"
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <unistd.h>
+#include <utility>
 
 namespace validate {
 namespace {
@@ -13,15 +10,16 @@ namespace {
 const char* const kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 const float kBackground[3] = {0.12f, 0.12f, 0.12f};
 
-OIIO::ImageBuf blank(int w, int h) {
-    OIIO::ImageBuf b(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT));
-    OIIO::ImageBufAlgo::fill(b, kBackground);
-    return b;
+image::Raster blank(int w, int h) {
+    return image::Raster(w, h, 3, kBackground);
 }
 
-void text(OIIO::ImageBuf& dst, int x, int y, const std::string& s, int size = 16) {
-    const float white[3] = {0.95f, 0.95f, 0.95f};
-    OIIO::ImageBufAlgo::render_text(dst, x, y, s, size, kFont, white);
+// A missing font leaves the label out (the images stay useful without their labels).
+void text(image::Raster& dst, int x, int y, const std::string& s, int size = 16) {
+    try {
+        image::render_text(dst, x, y, s, size, kFont, {0.95f, 0.95f, 0.95f});
+    } catch (const image::ImageError&) {
+    }
 }
 
 // Both hit the same top-level surface at pixel i (compare.h's different_surface).
@@ -30,20 +28,18 @@ bool same_surface(const image::AovImage& a, const image::AovImage& b, size_t i) 
 }
 
 // Maps values in [0, 1] (a 1-channel image) through the colour map.
-OIIO::ImageBuf inferno(const OIIO::ImageBuf& unit) {
-    return OIIO::ImageBufAlgo::color_map(unit, 0, "inferno");
+image::Raster inferno(const image::Raster& unit) {
+    return image::colour_map(unit, "inferno");
 }
 
 } // namespace
 
-OIIO::ImageBuf colour(const image::AovImage& img) {
-    OIIO::ImageBuf b(OIIO::ImageSpec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT));
-    b.set_pixels(b.roi(), OIIO::TypeDesc::FLOAT, img.rgb.data());
-    return b;
+image::Raster colour(const image::AovImage& img) {
+    return image::colour_of(img);
 }
 
-OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, int lo_exp,
-                          int hi_exp) {
+image::Raster dz_heatmap(const image::AovImage& a, const image::AovImage& b, int lo_exp,
+                         int hi_exp) {
     const int w = a.width, h = a.height;
     std::vector<float> unit(a.pixels());
     for (size_t i = 0; i < a.pixels(); ++i) {
@@ -51,9 +47,7 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
         const double e = dz > 0.0 ? std::log10(dz) : double(lo_exp);
         unit[i] = float(std::clamp((e - lo_exp) / double(hi_exp - lo_exp), 0.0, 1.0));
     }
-    OIIO::ImageBuf u(OIIO::ImageSpec(w, h, 1, OIIO::TypeDesc::FLOAT));
-    u.set_pixels(u.roi(), OIIO::TypeDesc::FLOAT, unit.data());
-    OIIO::ImageBuf map = inferno(u);
+    image::Raster map = inferno(image::Raster(w, h, 1, std::move(unit)));
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const size_t i = size_t(y) * size_t(w) + size_t(x);
@@ -62,22 +56,20 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
             if (same) continue;
             const float cyan[3] = {0.0f, 1.0f, 1.0f}, magenta[3] = {1.0f, 0.0f, 1.0f},
                         grey[3] = {0.3f, 0.3f, 0.3f};
-            map.setpixel(x, y, ha != hb ? cyan : ha ? magenta : grey);
+            map.set(x, y, ha != hb ? cyan : ha ? magenta : grey);
         }
     }
 
     // The colour bar: a gradient strip with one label per decade.
     const int bar_h = 14, label_h = 58, margin = 20;
-    OIIO::ImageBuf out = blank(w, h + bar_h + label_h);
-    OIIO::ImageBufAlgo::paste(out, 0, 0, 0, 0, map);
+    image::Raster out = blank(w, h + bar_h + label_h);
+    image::paste(out, 0, 0, map);
     const int bw = std::max(1, w - 2 * margin);
     std::vector<float> ramp(size_t(bw) * bar_h);
     for (int y = 0; y < bar_h; ++y)
         for (int x = 0; x < bw; ++x)
             ramp[size_t(y) * bw + size_t(x)] = float(x) / float(std::max(1, bw - 1));
-    OIIO::ImageBuf r(OIIO::ImageSpec(bw, bar_h, 1, OIIO::TypeDesc::FLOAT));
-    r.set_pixels(r.roi(), OIIO::TypeDesc::FLOAT, ramp.data());
-    OIIO::ImageBufAlgo::paste(out, margin, h + 4, 0, 0, inferno(r));
+    image::paste(out, margin, h + 4, inferno(image::Raster(bw, bar_h, 1, std::move(ramp))));
     for (int e = lo_exp; e <= hi_exp; ++e) {
         const int x = margin + (e - lo_exp) * (bw - 1) / (hi_exp - lo_exp);
         text(out, std::max(0, x - 12), h + bar_h + 22, "1e" + std::to_string(e), 12);
@@ -87,8 +79,8 @@ OIIO::ImageBuf dz_heatmap(const image::AovImage& a, const image::AovImage& b, in
     return out;
 }
 
-OIIO::ImageBuf mask_map(const image::AovImage& a, const image::AovImage& b) {
-    OIIO::ImageBuf m(OIIO::ImageSpec(a.width, a.height, 3, OIIO::TypeDesc::FLOAT));
+image::Raster mask_map(const image::AovImage& a, const image::AovImage& b) {
+    image::Raster m(a.width, a.height, 3);
     for (int y = 0; y < a.height; ++y) {
         for (int x = 0; x < a.width; ++x) {
             const size_t i = size_t(y) * size_t(a.width) + size_t(x);
@@ -96,51 +88,41 @@ OIIO::ImageBuf mask_map(const image::AovImage& a, const image::AovImage& b) {
             const float both[3] = {0.6f, 0.6f, 0.6f}, other[3] = {1, 0.85f, 0.1f},
                         only_a[3] = {1, 0.15f, 0.1f}, only_b[3] = {0.1f, 0.3f, 1},
                         none[3] = {0, 0, 0};
-            m.setpixel(x, y,
-                       ha && hb ? (same_surface(a, b, i) ? both : other)
-                       : ha     ? only_a
-                       : hb     ? only_b
-                                : none);
+            m.set(x, y,
+                  ha && hb ? (same_surface(a, b, i) ? both : other)
+                  : ha     ? only_a
+                  : hb     ? only_b
+                           : none);
         }
     }
     return m;
 }
 
-OIIO::ImageBuf contact_sheet(const std::vector<OIIO::ImageBuf>& panels,
-                             const std::vector<std::string>& captions) {
+image::Raster contact_sheet(const std::vector<image::Raster>& panels,
+                            const std::vector<std::string>& captions) {
     const int gap = 10, caption_h = 26;
     int w = gap, h = 0;
-    for (const auto& p : panels) w += p.spec().width + gap, h = std::max(h, p.spec().height);
-    OIIO::ImageBuf sheet = blank(w, h + caption_h + gap);
+    for (const auto& p : panels) w += p.width + gap, h = std::max(h, p.height);
+    image::Raster sheet = blank(w, h + caption_h + gap);
     int x = gap;
     for (size_t i = 0; i < panels.size(); ++i) {
-        OIIO::ImageBufAlgo::paste(sheet, x, caption_h, 0, 0, panels[i]);
+        image::paste(sheet, x, caption_h, panels[i]);
         if (i < captions.size()) text(sheet, x, caption_h - 8, captions[i]);
-        x += panels[i].spec().width + gap;
+        x += panels[i].width + gap;
     }
     return sheet;
 }
 
-OIIO::ImageBuf stack(const std::vector<OIIO::ImageBuf>& rows) {
+image::Raster stack(const std::vector<image::Raster>& rows) {
     int w = 0, h = 0;
-    for (const auto& r : rows) w = std::max(w, r.spec().width), h += r.spec().height;
-    OIIO::ImageBuf out = blank(w, h);
+    for (const auto& r : rows) w = std::max(w, r.width), h += r.height;
+    image::Raster out = blank(w, h);
     int y = 0;
     for (const auto& r : rows) {
-        OIIO::ImageBufAlgo::paste(out, 0, y, 0, 0, r);
-        y += r.spec().height;
+        image::paste(out, 0, y, r);
+        y += r.height;
     }
     return out;
-}
-
-void write_png(const OIIO::ImageBuf& img, const std::string& path) {
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + ".png";
-    OIIO::ImageBuf out = img;
-    out.set_write_format(OIIO::TypeDesc::UINT8);
-    if (!out.write(tmp) || std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw image::ImageError(path + ": write failed: " + out.geterror());
-    }
 }
 
 } // namespace validate

@@ -1,10 +1,9 @@
 #include "reference/blender/render_blender.h"
 
+#include "image/image_file.h"
 #include "reference/blender/build_scene_py.h" // generated from build_scene.py
 #include "reference/common/view.h"
 #include "reference/common/work_dir.h"
-
-#include <OpenImageIO/imagebuf.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,19 +13,6 @@ namespace reference::blender {
 namespace {
 
 constexpr float kMissDepth = 1e10f; // as the marcher writes it
-
-// One channel of Blender's multilayer EXR, by name, as floats (rows top to bottom).
-std::vector<float> channel(const OIIO::ImageBuf& buf, const std::string& name,
-                           const std::string& file) {
-    const int c = buf.spec().channelindex(name);
-    if (c < 0) throw ToolError("blender: " + file + " has no channel " + name);
-    std::vector<float> v(size_t(buf.spec().width) * size_t(buf.spec().height));
-    OIIO::ROI roi = buf.roi();
-    roi.chbegin = c, roi.chend = c + 1;
-    if (!buf.get_pixels(roi, OIIO::TypeDesc::FLOAT, v.data()))
-        throw ToolError("blender: " + file + ": cannot read " + name);
-    return v;
-}
 
 } // namespace
 
@@ -52,29 +38,33 @@ BlenderRenderStats render_blender(const scene::Scene& s, image::AovImage& out,
                           .image_file = "image.exr"},
                          opt.runner);
 
+    // Blender's multilayer EXR: the colour, and the passes that make the AOVs when asked for.
     const std::string file = (dir.path() / "image.exr").string();
-    OIIO::ImageBuf buf(file);
-    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-        throw ToolError("blender: its image cannot be read: " + buf.geterror());
-    if (buf.spec().width != w || buf.spec().height != h)
-        throw ToolError("blender: its image is " + std::to_string(buf.spec().width) + "x" +
-                        std::to_string(buf.spec().height) + ", expected " + std::to_string(w) +
-                        "x" + std::to_string(h));
     const std::string layer = "ViewLayer.";
-    const std::vector<float> r = channel(buf, layer + "Combined.R", file),
-                             g = channel(buf, layer + "Combined.G", file),
-                             b = channel(buf, layer + "Combined.B", file);
+    std::vector<std::string> names = {layer + "Combined.R", layer + "Combined.G",
+                                      layer + "Combined.B"};
+    if (out.has_aovs())
+        for (const char* pass : {"Depth.Z", "IndexOB.X", "Normal.X", "Normal.Y", "Normal.Z"})
+            names.push_back(layer + pass);
+    image::Channels read;
+    try {
+        read = image::read_channels(file, names);
+    } catch (const image::ImageError& e) {
+        throw ToolError(std::string("blender: its image cannot be read: ") + e.what());
+    }
+    if (read.width != w || read.height != h)
+        throw ToolError("blender: its image is " + std::to_string(read.width) + "x" +
+                        std::to_string(read.height) + ", expected " + std::to_string(w) + "x" +
+                        std::to_string(h));
+    const std::vector<float>&r = read.planes[0], &g = read.planes[1], &b = read.planes[2];
     out.width = w, out.height = h;
     out.rgb.resize(3 * out.pixels());
     for (size_t i = 0; i < out.pixels(); ++i)
         out.rgb[3 * i] = r[i], out.rgb[3 * i + 1] = g[i], out.rgb[3 * i + 2] = b[i];
 
     if (out.has_aovs()) {
-        const std::vector<float> depth = channel(buf, layer + "Depth.Z", file),
-                                 index = channel(buf, layer + "IndexOB.X", file),
-                                 nx = channel(buf, layer + "Normal.X", file),
-                                 ny = channel(buf, layer + "Normal.Y", file),
-                                 nz = channel(buf, layer + "Normal.Z", file);
+        const std::vector<float>&depth = read.planes[3], &index = read.planes[4],
+              &nx = read.planes[5], &ny = read.planes[6], &nz = read.planes[7];
         const View view(s);
         const double pixel_angle =
             2.0 * std::tan(0.5 * double(s.camera.vfov_deg) * M_PI / 180.0) / h;
