@@ -22,9 +22,10 @@
 // and depth needs more than 11 bits; steps and id are counts and labels that must stay exact
 // (half holds integers exactly only up to 2048), and mask goes with them.
 //
-// All of this layer's OpenImageIO use is in a module, marchlab_image_io.so, that write_image and
-// read_image load the first time they need it (OpenImageIO loads ~260 shared libraries, 0.4 s of
-// every start otherwise); file_kind and check_writable never load it. It is looked up, first found:
+// All of this layer's OpenImageIO use is in a module, marchlab_image_io.so, that write_image,
+// read_image, read_channels and raster.h's operations load the first time they need it
+// (OpenImageIO loads ~260 shared libraries, 0.4 s of every start otherwise); file_kind and
+// check_writable never load it. It is looked up, first found:
 //   - $MARCHLAB_IMAGE_IO, the module's path, when set (then nothing else is tried);
 //   - beside the running program (a build tree: marchlab, the benchmarks);
 //   - in <libdir>/marchlab/ of an installed program (bin/marchlab finds ../lib/marchlab/...);
