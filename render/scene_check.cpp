@@ -339,12 +339,17 @@ const scene::Node* leaf_at(const Analysis& a, int instr) {
     return size_t(ordinal) < a.leaves.size() ? a.leaves[size_t(ordinal)] : nullptr;
 }
 
+constexpr float kRadiansLikeFov = 3.2f; // degrees: just above pi
+
 void camera_warnings(const scene::Scene& s, const Analysis& a, float eps, Warnings& warn) {
     const scene::Camera& c = s.camera;
-    if (c.vfov_deg < 1.0f)
+    // Radians typed for degrees: any field of view up to pi (180 degrees) reads as under
+    // 3.2 degrees, a telephoto extreme that is rarely meant.
+    if (c.vfov_deg < kRadiansLikeFov)
         warn.add(WarningCode::TinyFov, "camera.vfov",
                  "vfov is " + num(c.vfov_deg) +
-                     " degrees, under 1: vfov is in degrees (as radians it would be " +
+                     " degrees, under 3.2: vfov is in degrees (if it was meant in radians, "
+                     "that is " +
                      num(degrees(c.vfov_deg)) + " degrees)");
     const glm::dvec3 view = glm::normalize(glm::dvec3(c.lookat - c.lookfrom));
     const double off = degrees(

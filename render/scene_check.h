@@ -22,8 +22,9 @@
 // except the probe's "nothing hit", which says it is a probe:
 //
 //   camera-inside      the scene's SDF at lookfrom is below eps: the marcher hits at t = 0 on
-//                      every ray (a reference traces on to the surface's far side)
-//   tiny-fov           vfov under 1 degree (degrees taken for radians)
+//                      every ray (so does Embree: both Z planes are 0)
+//   tiny-fov           vfov under 3.2 degrees: any angle up to pi typed in radians (1.5708
+//                      for 90 degrees) reads so, and real fields of view that narrow are rare
 //   up-near-view       vup within 1 degree of the view direction (the loader refuses only
 //                      exactly parallel ones): the image's roll hangs on that small angle
 //   no-surfaces        the surfaces array is empty

@@ -18,6 +18,7 @@ struct CheckArgs {
     MarchOptions march;
     bool quiet = false;
     bool json = false;
+    bool strict = false; // warnings fail the check
 };
 
 std::string num(double x) {
@@ -179,6 +180,7 @@ void run_check(const CheckArgs& a) {
     opt.preset = a.march.preset_with_overrides();
     nlohmann::json all = nlohmann::json::array();
     int failed = 0;
+    size_t warnings = 0;
     std::string last_error;
     for (const auto& path : a.scenes) {
         std::string error;
@@ -190,6 +192,7 @@ void run_check(const CheckArgs& a) {
             else if (!a.quiet)
                 print_report(r, s);
             print_scene_warnings(r.warnings);
+            warnings += r.warnings.size();
             continue;
         } catch (const scene::SceneError& e) {
             error = e.what();
@@ -210,6 +213,8 @@ void run_check(const CheckArgs& a) {
     if (failed)
         throw CommandError(std::to_string(failed) + " of " + std::to_string(a.scenes.size()) +
                            " scene files have errors");
+    if (a.strict && warnings)
+        throw CommandError("check: " + std::to_string(warnings) + " warning(s), and --strict");
 }
 
 } // namespace
@@ -228,7 +233,7 @@ void add_check_command(CLI::App& app, const Invocation&) {
         "Load and compile scene files without rendering them: print each one's surfaces (type, "
         "material, leaves, exact or bound distance, bounds), which references can render it, "
         "and warnings for valid but probably wrong scenes (camera inside a surface, vfov under "
-        "1 degree, surfaces out of view or beyond t_max, nothing hit by a small probe of "
+        "3.2 degrees, surfaces out of view or beyond t_max, nothing hit by a small probe of "
         "pixel-centre rays, ...) on stderr; exit 1 if a file has errors");
     cmd->add_option("scene", args->scenes, "Scene file(s) (JSON; format in scenes/README.md)")
         ->required();
@@ -239,5 +244,7 @@ void add_check_command(CLI::App& app, const Invocation&) {
         "Print the reports as one JSON array on stdout (the warnings still go to stderr)");
     cli::add_quiet_flag(cmd, args->quiet, "Print only the warnings and errors");
     cmd->get_option("--quiet")->excludes(json);
+    cmd->add_flag("--strict", args->strict,
+                  "Exit 1 when there is any warning (for scripts and CI; errors always do)");
     cmd->callback([args] { run_check(*args); });
 }

@@ -14,11 +14,14 @@
 
 namespace cli {
 
+inline constexpr int kMaxSide = 32768; // pixels, either side
+
 struct ImageOptions {
     std::optional<int> width, height, spp;
     std::optional<std::uint32_t> seed;
 
-    // `base` (the scene file's settings) with these overrides.
+    // `base` (the scene file's settings) with these overrides. Throws std::invalid_argument
+    // when the side derived from the aspect ratio exceeds kMaxSide.
     scene::ImageSettings apply(const scene::ImageSettings& base) const;
 };
 

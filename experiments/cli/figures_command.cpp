@@ -1,5 +1,6 @@
 #include "experiments/cli/figures_command.h"
 
+#include "experiments/cli/check_command.h"
 #include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
 #include "experiments/common/locations.h"
@@ -7,6 +8,7 @@
 #include "experiments/common/text_file.h"
 #include "image/image_file.h"
 #include "render/backend.h"
+#include "render/scene_check.h"
 #include "scenes/loader.h"
 
 #include <cstdio>
@@ -96,6 +98,7 @@ void run_figures(FiguresArgs a, const Invocation& inv) {
         const scene::ImageSettings image = a.image.apply(s.image);
         render::Request req;
         req.image = image;
+        print_scene_warnings(render::scene_warnings(s, image, render::check_options(req)));
         req.compile = preset.compile;
         req.march = preset.march;
         req.threads = a.threads;

@@ -27,22 +27,22 @@ void add_march_options(CLI::App* cmd, MarchOptions& m) {
         ->check(cli::one_of({"precise", "paper"}))
         ->capture_default_str();
     cmd->add_option("--eps", m.eps, "Hit threshold: a hit when d < eps (overrides the preset)")
-        ->check(cli::positive_number());
+        ->transform(cli::positive_number());
     cmd->add_option("--min-step", m.min_step, "Smallest step along the ray (overrides the preset)")
-        ->check(cli::non_negative_number());
+        ->transform(cli::non_negative_number());
     cmd->add_option("--t-max", m.t_max, "Largest distance along the ray (overrides the preset)")
-        ->check(cli::positive_number());
+        ->transform(cli::positive_number());
     cmd->add_option("--max-steps", m.max_steps,
                     "Most SDF evaluations per ray (overrides the preset)")
-        ->check(cli::int_range(1, 1 << 30));
+        ->transform(cli::int_range(1, 1 << 30));
     cmd->add_option("--normal-h", m.normal_h,
                     "Central-difference step for normals (overrides the preset)")
-        ->check(cli::positive_number());
+        ->transform(cli::positive_number());
     cmd->add_option("--omega", m.omega,
                     "Over-relaxation factor in [1, 2): steps of omega d, falling back to plain "
                     "steps where consecutive unbounding spheres stop overlapping (overrides the "
                     "preset; 1 is plain sphere tracing)")
-        ->check(cli::number_range(1.0, 1.99));
+        ->transform(cli::number_range(1.0, 1.99));
     // Callbacks rather than "!" flags: CLI11 would store false when neither is given.
     cmd->add_flag_callback(
         "--bounds", [&m] { m.bounds = true; },

@@ -16,6 +16,14 @@ std::string show(double v) {
     return buf;
 }
 
+// v in decimal with every digit a double needs, for CLI11 to convert as this check read it
+// (strtod takes hexadecimal, which CLI11's own conversion need not).
+std::string exact(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
 std::string join(const std::vector<std::string>& items) {
     std::string s;
     for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
@@ -51,9 +59,10 @@ CLI::Validator int_range(long long lo, long long hi) {
             const long long v = std::strtoll(s.c_str(), &end, 10);
             if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
                 return "expected " + what + ", got '" + s + "'";
+            s = std::to_string(v); // in decimal: CLI11 would read "010" as octal 8
             return {};
         },
-        "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        "from " + std::to_string(lo) + " to " + std::to_string(hi));
 }
 
 CLI::Validator number_range(double lo, double hi) {
@@ -63,9 +72,10 @@ CLI::Validator number_range(double lo, double hi) {
             double v = 0;
             if (!parse_number(s, v) || v < lo || v > hi)
                 return "expected " + what + ", got '" + s + "'";
+            s = exact(v);
             return {};
         },
-        "NUMBER in [" + show(lo) + ", " + show(hi) + "]");
+        "from " + show(lo) + " to " + show(hi));
 }
 
 CLI::Validator positive_number() {
@@ -73,9 +83,10 @@ CLI::Validator positive_number() {
         [](std::string& s) -> std::string {
             double v = 0;
             if (!parse_number(s, v) || !(v > 0)) return "expected a number > 0, got '" + s + "'";
+            s = exact(v);
             return {};
         },
-        "NUMBER > 0");
+        "> 0");
 }
 
 CLI::Validator non_negative_number() {
@@ -83,9 +94,10 @@ CLI::Validator non_negative_number() {
         [](std::string& s) -> std::string {
             double v = 0;
             if (!parse_number(s, v) || v < 0) return "expected a number >= 0, got '" + s + "'";
+            s = exact(v);
             return {};
         },
-        "NUMBER >= 0");
+        ">= 0");
 }
 
 CLI::Validator one_of(std::vector<std::string> allowed) {
@@ -109,6 +121,19 @@ CLI::Validator list_of(std::vector<std::string> allowed) {
             }
         },
         desc);
+}
+
+CLI::Validator block_size() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            int x = 0, y = 0;
+            char tail = 0;
+            if (std::sscanf(s.c_str(), "%dx%d%c", &x, &y, &tail) != 2 || x < 1 || y < 1 ||
+                x > 1024 || y > 1024 || x * y > 1024)
+                return "expected WxH with 1 to 1024 threads in all, e.g. 8x8, got '" + s + "'";
+            return {};
+        },
+        "WxH");
 }
 
 } // namespace cli

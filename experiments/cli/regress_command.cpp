@@ -2,6 +2,7 @@
 
 #include "experiments/cli/common_options.h"
 #include "experiments/cli/option_checks.h"
+#include "experiments/cli/usage_error.h"
 #include "experiments/common/format.h"
 #include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
@@ -164,13 +165,23 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<SceneF
         if (!in) throw CommandError("cannot read it");
         manifest = nlohmann::json::parse(in);
     } catch (const std::exception& e) {
-        throw CommandError(manifest_path.string() + ": no golden manifest (" + e.what() +
-                           "); --golden names the folder, `marchlab regress --update` fills it");
+        throw CommandError(
+            manifest_path.string() + ": no golden manifest (" + e.what() +
+            "); --golden names the folder, `marchlab regress --update --golden DIR` fills it");
     }
-    if (manifest.value("parameters", nlohmann::json()) != parameters(a))
-        throw CommandError(manifest_path.string() + ": golden images were made with " +
-                           manifest.value("parameters", nlohmann::json()).dump() +
-                           ", not the requested " + parameters(a).dump());
+    const nlohmann::json made = manifest.value("parameters", nlohmann::json()),
+                         asked = parameters(a);
+    if (made != asked) {
+        std::string diff;
+        for (const auto& [key, value] : asked.items())
+            if (!made.contains(key) || made[key] != value)
+                diff += (diff.empty() ? "" : ", ") + key + " " +
+                        (made.contains(key) ? made[key].dump() : "(none)") + " there, " +
+                        value.dump() + " here";
+        throw CommandError(manifest_path.string() + ": golden images were made with other " +
+                           "parameters (" + diff + "); give the same, or remake them with " +
+                           "--update");
+    }
     const std::string made_by = manifest["build"].value("compiler", "?"),
                       this_build = run_info::build_json().value("compiler", "?");
     if (made_by != this_build)
@@ -184,8 +195,9 @@ void check(const RegressArgs& a, const Invocation& inv, const std::vector<SceneF
         const std::string name = file.stem().string();
         const fs::path golden_path = fs::path(a.golden) / (name + ".exr");
         if (!fs::exists(golden_path))
-            throw CommandError(golden_path.string() + ": no golden image for " + file.string() +
-                               "; run `marchlab regress --update` after adding a scene");
+            throw CommandError(
+                golden_path.string() + ": no golden image for " + file.string() +
+                "; run `marchlab regress --update --golden DIR` after adding a scene");
         const image::AovImage golden = image::read_image(golden_path.string());
         const render::Outcome r = render_small(scene, a);
         Row row{name, regress::compare(golden, r.image, a.thresholds)};
@@ -243,26 +255,28 @@ void add_regress_command(CLI::App& app, const Invocation& inv) {
     cmd->add_flag("--update", args->update, "Rewrite the golden images instead of comparing");
     cmd->add_option("--width", args->width,
                     "Width of the renders (the height follows each scene's aspect ratio)")
-        ->check(cli::int_range(8, 4096))
+        ->transform(cli::int_range(8, 4096))
         ->capture_default_str();
     cmd->add_option("--spp", args->spp, "Samples per pixel")
-        ->check(cli::int_range(1, 1024))
+        ->transform(cli::int_range(1, 1024))
         ->capture_default_str();
     cmd->add_option("--color-threshold", args->thresholds.color_threshold,
                     "A pixel fails when a colour channel differs by more than this")
-        ->check(cli::positive_number())
+        ->transform(cli::positive_number())
         ->capture_default_str();
     cmd->add_option("--z-relative", args->thresholds.z_relative,
                     "A pixel fails when its depth differs by more than this, relatively")
-        ->check(cli::positive_number())
+        ->transform(cli::positive_number())
         ->capture_default_str();
     cmd->add_option("--fail-percent", args->thresholds.fail_percent,
                     "An image fails when more than this % of its pixels fail")
-        ->check(cli::number_range(0, 100))
+        ->transform(cli::number_range(0, 100))
         ->capture_default_str();
     cli::add_threads_option(cmd, args->threads);
     cli::add_quiet_flag(cmd, args->quiet, "Print failing scenes only");
-    cmd->callback([args, inv] {
+    const CLI::Option* golden_option = cmd->get_option("--golden");
+    cmd->callback([args, inv, golden_option] {
+        const size_t golden_given = golden_option->count();
         try {
             if (args->scenes.empty()) args->scenes = locations::shipped_scenes().string();
             if (args->golden.empty()) args->golden = locations::shipped_golden().string();
@@ -270,6 +284,11 @@ void add_regress_command(CLI::App& app, const Invocation& inv) {
             throw CommandError(std::string("regress: ") + e.what());
         }
         if (args->out.empty()) args->out = locations::default_out("regress").string();
+        if (args->update && golden_given == 0)
+            throw CommandError("regress: --update rewrites golden images: name the folder "
+                               "with --golden (the shipped ones are results/golden in a "
+                               "checkout)",
+                               cli::kUsageExit);
         const auto files = load_all(scene_files(args->scenes));
         try {
             if (args->update)

@@ -51,29 +51,71 @@ std::string crop_note(const std::optional<render::Crop>& c) {
            std::to_string(c->x) + "," + std::to_string(c->y) + ")";
 }
 
-// Throws CommandError unless a file can be created at `path` (its folder exists, writable).
+// Throws CommandError unless a file can be created at `path`: not a folder, in a folder that
+// exists and is writable.
 void check_text_writable(const std::string& path, const char* option) {
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     const std::string folder = dir.empty() ? "." : dir.string();
+    if (std::filesystem::is_directory(path))
+        throw CommandError(std::string(option) + " " + path + ": is a folder; expected a file");
     if (!std::filesystem::is_directory(folder) || ::access(folder.c_str(), W_OK) != 0)
         throw CommandError(std::string(option) + " " + path + ": cannot write into " + folder);
 }
 
+// Where an output is written before every output is in place: beside it, hidden, with its
+// extension (which says the file kind).
+std::string staging_path(const std::string& path) {
+    const std::filesystem::path p(path);
+    return (p.parent_path() / ("." + p.stem().string() + ".marchlab-" + std::to_string(::getpid()) +
+                               p.extension().string()))
+        .string();
+}
+
+// Moves every staged file into place, or, when `ok` is false or a move fails, removes the
+// staged ones: the outputs appear all together or not at all.
+void commit_outputs(const std::vector<std::pair<std::string, std::string>>& staged) {
+    std::error_code ec;
+    for (const auto& [tmp, final_path] : staged) {
+        std::filesystem::rename(tmp, final_path, ec);
+        if (ec) {
+            const std::string why = ec.message();
+            for (const auto& [t, f] : staged) std::filesystem::remove(t, ec);
+            throw CommandError(final_path + ": cannot move into place (" + why + ")");
+        }
+    }
+}
+
+void discard_outputs(const std::vector<std::pair<std::string, std::string>>& staged) {
+    std::error_code ec;
+    for (const auto& [tmp, final_path] : staged) std::filesystem::remove(tmp, ec);
+}
+
 void run_render(const RenderArgs& a, const Invocation& inv) {
     if (!a.stats_json.empty()) check_text_writable(a.stats_json, "--stats-json");
+    {
+        std::vector<std::string> paths = a.outputs;
+        if (!a.stats_json.empty()) paths.push_back(a.stats_json);
+        for (size_t i = 0; i < paths.size(); ++i)
+            for (size_t j = 0; j < i; ++j)
+                if (std::filesystem::weakly_canonical(paths[i]) ==
+                    std::filesystem::weakly_canonical(paths[j]))
+                    throw CommandError("render: " + paths[i] + " is given as two outputs",
+                                       cli::kUsageExit);
+    }
     image::WriteOptions write;
     try {
         write.exr_channels = image::parse_exr_channels(a.exr_channels);
     } catch (const image::ImageError& e) {
-        throw CommandError(std::string("--exr-channels: ") + e.what(), cli::kUsageExit);
+        throw CommandError(std::string("render: --exr-channels: ") + e.what(), cli::kUsageExit);
     }
     write.exr_half = a.exr_half;
-    bool want_aovs = false;
+    bool want_aovs = false, any_exr = false;
     for (const auto& out : a.outputs) {
         try {
             image::check_writable(out);
-            want_aovs |=
-                image::file_kind(out) == image::FileKind::Exr && write.exr_channels.any_aov();
+            const bool exr = image::file_kind(out) == image::FileKind::Exr;
+            any_exr |= exr;
+            want_aovs |= exr && write.exr_channels.any_aov();
         } catch (const image::ImageError& e) {
             throw CommandError(e.what());
         }
@@ -110,10 +152,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     req.threads = a.threads;
     req.tool_timeout_s = a.tool_timeout_s;
     req.tile = a.tile;
-    if (std::sscanf(a.block.c_str(), "%dx%d", &req.block_x, &req.block_y) != 2 || req.block_x < 1 ||
-        req.block_y < 1 || req.block_x * req.block_y > 1024)
-        throw CommandError("--block " + a.block +
-                           ": expected WxH with 1 to 1024 threads, e.g. 8x8");
+    std::sscanf(a.block.c_str(), "%dx%d", &req.block_x, &req.block_y); // cli::block_size checked it
     req.aovs = want_aovs;
     req.crop = crop;
     // The warnings `marchlab check` gives (a camera inside a solid, a vfov in radians...),
@@ -143,7 +182,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                              {"spp", image.spp},  {"seed", image.seed},   {"backend", a.backend},
                              {"threads", threads}};
     params["backend_used"] = render::backend_name(result.used);
-    if (want_aovs || write.exr_half || !(write.exr_channels == image::ExrChannels{}))
+    if (any_exr)
         params["exr"] = {{"channels", image::to_string(write.exr_channels)},
                          {"half", write.exr_half}};
     if (crop)
@@ -160,14 +199,25 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                                   {"marchlab:host", run_info::host_description()},
                                   {"marchlab:parameters", params.dump()},
                                   {"marchlab:seconds", std::to_string(result.seconds)}};
+    // Every output is written beside its place first, then all are moved in together: a
+    // failure in any leaves none of them, and no earlier file overwritten.
+    std::vector<std::pair<std::string, std::string>> staged;
     for (const auto& out : a.outputs) {
         try {
-            image::write_image(result.image, out, meta, write);
+            staged.emplace_back(staging_path(out), out);
+            image::write_image(result.image, staged.back().first, meta, write);
         } catch (const image::ImageError& e) {
-            throw CommandError(e.what());
+            discard_outputs(staged);
+            std::string msg = e.what();
+            for (auto at = msg.find(staged.back().first); at != std::string::npos;
+                 at = msg.find(staged.back().first))
+                msg.replace(at, staged.back().first.size(), out);
+            throw CommandError(msg);
         }
     }
     const double mrays = result.seconds > 0.0 ? double(result.rays) / result.seconds * 1e-6 : 0.0;
+    const bool marcher =
+        result.used == render::Backend::Cpu || result.used == render::Backend::Cuda;
     if (!a.stats_json.empty()) {
         nlohmann::json stats = {{"command", run_info::command_line(inv.argc, inv.argv)},
                                 {"build", run_info::build_json()},
@@ -175,22 +225,27 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                                 {"date", run_info::utc_now()},
                                 {"parameters", params},
                                 {"outputs", a.outputs},
-                                {"seconds", result.seconds},
-                                {"rays", result.rays},
-                                {"mrays_per_second", mrays}};
-        if (result.used == render::Backend::Cpu || result.used == render::Backend::Cuda)
+                                {"seconds", result.seconds}};
+        if (marcher) {
+            stats["rays"] = result.rays;
+            stats["mrays_per_second"] = mrays;
             stats["steps_per_ray"] = {{"mean", result.mean_steps}, {"max", result.max_steps}};
+        }
         if (result.used == render::Backend::Cuda) stats["kernel_ms"] = result.kernel_ms;
         if (!result.note.empty()) stats["note"] = result.note;
         try {
-            text_file::write_atomically(a.stats_json, stats.dump(2) + "\n");
+            staged.emplace_back(staging_path(a.stats_json), a.stats_json);
+            text_file::write_atomically(staged.back().first, stats.dump(2) + "\n");
         } catch (const std::runtime_error& e) {
-            throw CommandError(e.what());
+            discard_outputs(staged);
+            throw CommandError("--stats-json " + a.stats_json + ": cannot write it");
         }
     }
+    commit_outputs(staged);
     if (a.quiet) return;
-    std::printf("%s: %dx%d%s, %d spp, %.3f s, %.2f Mrays/s", a.scene.c_str(), image.width,
-                image.height, crop_note(crop).c_str(), image.spp, result.seconds, mrays);
+    std::printf("%s: %dx%d%s, %d spp, %.3f s", a.scene.c_str(), image.width, image.height,
+                crop_note(crop).c_str(), image.spp, result.seconds);
+    if (marcher) std::printf(", %.2f Mrays/s", mrays); // the references count no rays
     if (!result.note.empty()) std::fprintf(stderr, "marchlab: %s\n", result.note.c_str());
     if (result.used == render::Backend::Cpu)
         std::printf(", steps/ray mean %.1f max %d (cpu, %d threads, %s preset)\n",
@@ -222,7 +277,7 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
         ->delimiter(',')
         ->expected(4)
         ->type_name("X,Y,W,H")
-        ->check(cli::int_range(0, 32768));
+        ->transform(cli::int_range(0, 32768));
     cmd->add_option("--exr-channels", args->exr_channels,
                     "Channel groups an EXR holds, comma-separated: RGB, Z, N, mask, steps, id, "
                     "or all")
@@ -235,11 +290,11 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
                     "JSON to this file");
     cmd->add_option("--tool-timeout", args->tool_timeout_s,
                     "Seconds POV-Ray or Blender may run before it is stopped with an error")
-        ->check(cli::int_range(1, 86400))
+        ->transform(cli::int_range(1, 86400))
         ->capture_default_str();
     cli::add_threads_option(cmd, args->threads);
     cmd->add_option("--tile", args->tile, "Tile side in pixels for parallel rendering")
-        ->check(cli::int_range(1, 4096))
+        ->transform(cli::int_range(1, 4096))
         ->capture_default_str();
     cmd->add_option("--backend", args->backend,
                     "Renderer: cpu (the marcher on the CPU), cuda (the marcher on the GPU), auto "
@@ -251,6 +306,7 @@ void add_render_command(CLI::App& app, const Invocation& inv) {
         ->check(cli::one_of({"cpu", "cuda", "auto", "embree", "povray", "blender"}))
         ->capture_default_str();
     cmd->add_option("--block", args->block, "CUDA thread block, WxH (the paper's best: 8x8)")
+        ->check(cli::block_size())
         ->capture_default_str();
     add_march_options(cmd, args->march);
     cli::add_quiet_flag(cmd, args->quiet, "No progress bar and no summary line");

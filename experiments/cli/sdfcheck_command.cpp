@@ -26,8 +26,18 @@ struct SdfcheckArgs {
 };
 
 void run_sdfcheck(SdfcheckArgs a, const Invocation& inv) {
-    if (a.out.empty())
+    namespace fs = std::filesystem;
+    // Where the report goes is checked before the minutes of sampling: only the default
+    // folder is made; a folder given with --out must exist.
+    const bool default_out = a.out.empty();
+    if (default_out)
         a.out = (locations::default_out("sdfcheck").parent_path() / "sdfcheck.md").string();
+    const fs::path parent = fs::path(a.out).parent_path();
+    if (fs::is_directory(a.out))
+        throw CommandError("sdfcheck: --out " + a.out + ": is a folder; expected a file name");
+    if (!default_out && !parent.empty() && !fs::is_directory(parent))
+        throw CommandError("sdfcheck: --out " + a.out + ": the folder " + parent.string() +
+                           " does not exist");
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                                 size_t(cli::threads_used(a.threads)));
     const auto t0 = std::chrono::steady_clock::now();
@@ -51,8 +61,7 @@ void run_sdfcheck(SdfcheckArgs a, const Invocation& inv) {
                     r.failed ? ": FAIL" : "");
     }
     std::error_code ec;
-    if (std::filesystem::path(a.out).has_parent_path())
-        std::filesystem::create_directories(std::filesystem::path(a.out).parent_path(), ec);
+    if (default_out) std::filesystem::create_directories(parent, ec);
     try {
         text_file::write_atomically(a.out, sdfcheck::to_markdown(results, prov));
     } catch (const std::runtime_error& e) {
@@ -78,14 +87,14 @@ void add_sdfcheck_command(CLI::App& app, const Invocation& inv) {
         "or bound over-estimates (the Perlin sphere and the Mandelbulb have no true distance "
         "to compare with)");
     cmd->add_option("--samples", args->options.samples, "Points per function")
-        ->check(cli::int_range(1, 10000000))
+        ->transform(cli::int_range(1, 10000000))
         ->capture_default_str();
     cmd->add_option("--seed", args->options.seed, "Seed of the sample points")
-        ->check(cli::int_range(0, 9223372036854775807LL))
+        ->transform(cli::int_range(0, 9223372036854775807LL))
         ->capture_default_str();
     cmd->add_option("--shell", args->options.shell,
                     "Half thickness of the shell of points about each surface")
-        ->check(cli::positive_number())
+        ->transform(cli::positive_number())
         ->capture_default_str();
     cmd->add_option("--out", args->out,
                     "Markdown report, written atomically (default: marchlab-out/sdfcheck.md)");

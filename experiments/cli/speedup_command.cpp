@@ -324,31 +324,31 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
                         " in the current folder)");
     cmd->add_option("--sizes", args->sizes, "Square image sides in pixels")
         ->delimiter(',')
-        ->check(cli::int_range(1, 16384))
+        ->transform(cli::int_range(1, 16384))
         ->capture_default_str();
     cmd->add_option("--blocks", args->blocks, "CUDA thread blocks, WxH (1 to 1024 threads)")
         ->delimiter(',')
         ->capture_default_str();
     cmd->add_option("--spp", args->spp, "Samples per pixel")
-        ->check(cli::int_range(1, 65536))
+        ->transform(cli::int_range(1, 65536))
         ->capture_default_str();
     cmd->add_option("--runs", args->runs,
                     "Timed GPU renders per configuration, after 250 ms of warm-up renders (median "
                     "reported)")
-        ->check(cli::int_range(1, 10000))
+        ->transform(cli::int_range(1, 10000))
         ->capture_default_str();
     cmd->add_option("--cpu-runs", args->cpu_runs,
                     "Timed CPU renders per resolution and thread count (median reported; 0: no "
                     "CPU timings, GPU rows only)")
-        ->check(cli::int_range(0, 1000))
+        ->transform(cli::int_range(0, 1000))
         ->capture_default_str();
     cmd->add_option("--ncu-timeout", args->ncu_timeout, "Seconds allowed for each ncu run")
-        ->check(cli::int_range(1, 3600))
+        ->transform(cli::int_range(1, 3600))
         ->capture_default_str();
     cmd->add_option("--ncu-budget", args->ncu_budget,
                     "Seconds for all ncu runs together (0: no limit); configurations after it is "
                     "spent get no ncu metrics, and the table says so")
-        ->check(cli::int_range(0, 86400))
+        ->transform(cli::int_range(0, 86400))
         ->capture_default_str();
     cmd->add_flag("--no-ncu", args->no_ncu, "Skip branch efficiency and occupancy (ncu)");
     cmd->add_flag("--no-plot", args->no_plot, "Write no speedup.png (no Python needed)");

@@ -110,10 +110,14 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
         const std::string name = what.substr(0, colon);
         const CLI::Option* o = colon == std::string::npos ? nullptr : cmd.get_option_no_throw(name);
         const int n = o ? o->get_items_expected_min() : 1;
-        msg = where + (o ? name + ": expected " +
-                               (n > 1 ? std::to_string(n) + " values, " + o->get_type_name()
-                                      : std::string("a value after it"))
-                         : what);
+        if (o && o->count() > 1 && o->get_items_expected_max() == n && n >= 1 &&
+            o->results().size() > size_t(n))
+            msg = where + name + ": given more than once; give it once";
+        else
+            msg = where + (o ? name + ": expected " +
+                                   (n > 1 ? std::to_string(n) + " values, " + o->get_type_name()
+                                          : std::string("a value after it"))
+                             : what);
     } else
         msg = where + e.what();
     std::fflush(stdout);

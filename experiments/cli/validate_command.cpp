@@ -275,7 +275,7 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
     cli::add_image_options(cmd, args->image, cli::ImageFlags::SizeOnly);
     cmd->add_option("--tool-timeout", args->tool_timeout_s,
                     "Seconds POV-Ray or Blender may run before it is stopped with an error")
-        ->check(cli::int_range(1, 86400))
+        ->transform(cli::int_range(1, 86400))
         ->capture_default_str();
     cli::add_threads_option(cmd, args->threads);
     cmd->add_option("--references,--reference", args->references,
@@ -294,28 +294,28 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
                       "its floor");
     cmd->add_option("--max-mask-percent", args->limits.max_mask_percent,
                     "Fail when more than this % of pixels are hit by one renderer only")
-        ->check(cli::number_range(0, 100));
+        ->transform(cli::number_range(0, 100));
     cmd->add_option("--max-id-percent", args->limits.max_id_percent,
                     "Fail when more than this % of pixels are hit by both renderers but on "
                     "different top-level surfaces (the id AOV)")
-        ->check(cli::number_range(0, 100));
+        ->transform(cli::number_range(0, 100));
     cmd->add_option("--max-dz-p99", args->limits.max_dz_p99_relative,
                     "Fail when the 99th percentile of |dZ| / scene extent over the common hits "
                     "on the same surface exceeds this (pairs without Blender). The extent: the "
                     "diagonal of the box around the scene's bounded leaves (planes and infinite "
                     "cylinders left out)")
-        ->check(cli::non_negative_number());
+        ->transform(cli::non_negative_number());
     cmd->add_option("--max-normal-p99", args->limits.max_normal_p99_deg,
                     "Fail when the 99th percentile of the normal angle error over the common hits "
                     "on the same surface exceeds this (degrees; pairs without Blender)")
-        ->check(cli::number_range(0, 180));
+        ->transform(cli::number_range(0, 180));
     cmd->add_option("--min-psnr", args->limits.min_psnr_db,
                     "Fail when colour PSNR is below this (dB; pairs without Blender)")
-        ->check(cli::non_negative_number());
+        ->transform(cli::non_negative_number());
     cmd->add_option("--min-within-bound", args->limits.min_within_bound_percent,
                     "Pairs with Blender: fail when fewer than this % of the common hits on the "
                     "same surface lie within the depth error its tessellation explains")
-        ->check(cli::number_range(0, 100));
+        ->transform(cli::number_range(0, 100));
     cli::add_quiet_flag(cmd, args->quiet, "No per-pair lines, no verdict and no report line");
     cmd->callback([args, inv] { run_validate(*args, inv); });
 }

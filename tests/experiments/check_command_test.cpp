@@ -247,3 +247,20 @@ TEST_CASE("the check's distance classes are the claims sdfcheck checks", "[cli]"
     }
     CHECK(compared == 14);
 }
+
+TEST_CASE("check --strict fails on a warning, and passes a clean scene", "[cli]") {
+    test::TempDir dir;
+    const std::string radians =
+        write(dir, "radians.json",
+              test::scene_json(R"([{"type": "sphere", "radius": 0.5, "material": "phong",
+                             "transform": {"translate": [0, 0, -3]}}])")
+                  .replace(test::scene_json("[]").find("\"vfov\": 90"), 10, "\"vfov\": 1.57"));
+    const auto loose = run_split(dir, "check -q " + radians);
+    CAPTURE(loose.err);
+    CHECK(loose.status == 0);
+    CHECK(contains(loose.err, "if it was meant in radians, that is 89.95 degrees"));
+    const auto strict = run_split(dir, "check -q --strict " + radians);
+    CHECK(strict.status == 1);
+    CHECK(contains(strict.err, "marchlab: error: check: 1 warning(s), and --strict\n"));
+    CHECK(run_split(dir, "check -q --strict " + kSource + "/scenes/csg.json").status == 0);
+}

@@ -85,6 +85,9 @@ TEST_CASE("a lone --width or --height keeps the scene's aspect ratio", "[cli]") 
     CHECK(both.spp == 2);
     CHECK(both.seed == 9);
     CHECK(cli::ImageOptions{}.apply(scene).spp == 4); // nothing given: the scene's own
+    o = {};
+    o.height = 32768; // 43691 wide: over the limit of a side
+    CHECK_THROWS_AS(o.apply(scene), std::invalid_argument);
 }
 
 TEST_CASE("the time left waits for enough work and then moves smoothly", "[cli]") {

@@ -6,6 +6,7 @@
 #include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,12 @@ TEST_CASE("command-line errors are one line naming the option, the value and the
         {"render " + kScene, "marchlab: error: render: missing --output ("},
         {"render" + out, "marchlab: error: render: missing argument SCENE ("},
         {"", "marchlab: error: no command given; the commands are "},
+        {"render " + kScene + out + " --spp 4 --spp 8",
+         "marchlab: error: render: --spp: given more than once; give it once\n"},
+        {"render " + kScene + out + " --block 8x8junk",
+         "marchlab: error: render: --block: expected WxH with 1 to 1024 threads in all, e.g. "
+         "8x8, got '8x8junk'\n"},
+        {"render " + kScene + out + out, "marchlab: error: render: "},
         {"regress --widht 20",
          "marchlab: error: regress: unknown option '--widht' (did you mean --width?)"},
     };
@@ -51,6 +58,18 @@ TEST_CASE("command-line errors are one line naming the option, the value and the
         CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
         CHECK_FALSE(std::filesystem::exists(dir.file("x.png")));
     }
+}
+
+TEST_CASE("integers read as typed: a leading zero is not octal", "[cli]") {
+    test::TempDir dir;
+    const auto r = marchlab("render " + kScene + " --width 010 --height 08 --spp 1 -q -o " +
+                            dir.file("x.png") + " --stats-json " + dir.file("s.json"));
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    std::ifstream in(dir.file("s.json"));
+    const auto js = nlohmann::json::parse(in);
+    CHECK(js["parameters"]["width"] == 10);
+    CHECK(js["parameters"]["height"] == 8);
 }
 
 TEST_CASE("errors in files exit 1, help and version 0", "[cli]") {

@@ -153,18 +153,26 @@ TEST_CASE("the camera under a ground plane is inside it", "[render]") {
     CHECK_FALSE(r.bounds);
 }
 
-TEST_CASE("a vfov under one degree is taken for radians", "[render]") {
+TEST_CASE("a vfov under 3.2 degrees is taken for radians", "[render]") {
     const auto r = check(scene_with(R"({"lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 0.5})",
                                     cat({"[", sphere(0.001, 0, 0, -3), "]"})));
     REQUIRE(has(r, WarningCode::TinyFov));
     const std::string m = warning(r, WarningCode::TinyFov).message;
     CAPTURE(m);
-    CHECK(m.rfind("test.json: camera.vfov: vfov is 0.5 degrees, under 1", 0) == 0);
+    CHECK(m.rfind("test.json: camera.vfov: vfov is 0.5 degrees, under 3.2", 0) == 0);
     CHECK(m.find("28.65 degrees") != std::string::npos); // 0.5 rad
 
-    const auto one = check(scene_with(R"({"lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 1})",
-                                      cat({"[", sphere(0.01, 0, 0, -3), "]"})));
-    CHECK_FALSE(has(one, WarningCode::TinyFov));
+    // 90 degrees typed as radians.
+    const auto right =
+        check(scene_with(R"({"lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 1.5708})",
+                         cat({"[", sphere(0.01, 0, 0, -3), "]"})));
+    REQUIRE(has(right, WarningCode::TinyFov));
+    CHECK(warning(right, WarningCode::TinyFov).message.find("90 degrees") != std::string::npos);
+
+    const auto narrow =
+        check(scene_with(R"({"lookfrom": [0, 0, 0], "lookat": [0, 0, -1], "vfov": 3.5})",
+                         cat({"[", sphere(0.05, 0, 0, -3), "]"})));
+    CHECK_FALSE(has(narrow, WarningCode::TinyFov));
 }
 
 TEST_CASE("a surface behind the camera or off to a side is out of view", "[render]") {
