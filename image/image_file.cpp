@@ -75,7 +75,12 @@ Loaded load_module() {
                                      .lexically_normal()
                                      .string());
         }
-        candidates.push_back(io_module::kBuildTreeModule);
+        // The build tree's own module, for its programs in other folders (tests/, ...) only:
+        // an installed program that fell back on it would work here and fail on any other
+        // machine, and hide a package that lacks its module.
+        const fs::path tree = fs::path(io_module::kBuildTreeModule).parent_path();
+        const auto [end, _] = std::mismatch(tree.begin(), tree.end(), exe.begin(), exe.end());
+        if (!ec && end == tree.end()) candidates.push_back(io_module::kBuildTreeModule);
     }
     Loaded loaded;
     std::vector<std::string> tried;
@@ -208,6 +213,10 @@ const io_module::Table& io_module::table(const std::string& what) {
     static const Loaded loaded = load_module();
     if (!loaded.table) throw ImageError(what + ": " + loaded.error);
     return *loaded.table;
+}
+
+void load_image_io(const std::string& path) {
+    (void)io_module::table(path);
 }
 
 FileKind file_kind(const std::string& path) {

@@ -59,6 +59,11 @@ FileKind file_kind(const std::string& path);
 // directory. Meant for before a render, so that a bad path fails fast.
 void check_writable(const std::string& path);
 
+// Loads the image module now rather than at the first read or write, so that a command about
+// to render for minutes fails at once when it is missing. Throws ImageError naming `path` (the
+// file that will need it) and every place the module was looked for.
+void load_image_io(const std::string& path);
+
 // The EXR channel groups to write (table above); all of them by default.
 struct ExrChannels {
     bool rgb = true, z = true, normal = true, mask = true, steps = true, id = true;

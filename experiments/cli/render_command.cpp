@@ -113,6 +113,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     for (const auto& out : a.outputs) {
         try {
             image::check_writable(out);
+            image::load_image_io(out);
             const bool exr = image::file_kind(out) == image::FileKind::Exr;
             any_exr |= exr;
             want_aovs |= exr && write.exr_channels.any_aov();

@@ -24,10 +24,14 @@ for f in bin/marchlab share/marchlab/scenes/spheres.json share/marchlab/scenes/R
     share/marchlab/golden/manifest.json share/marchlab/golden/spheres.exr \
     share/marchlab/speedup_plot.py share/doc/marchlab/README.md share/doc/marchlab/LICENSE \
     share/doc/marchlab/ARCHITECTURE.md share/doc/marchlab/CONTRIBUTING.md \
-    share/doc/marchlab/scenes/README.md; do
+    share/doc/marchlab/scenes/README.md lib/marchlab/marchlab_image_io.so; do
     [[ -f "$prefix/$f" ]] || fail "$f is not installed (see $tmp/install.log)"
 done
 [[ -x "$prefix/bin/marchlab" ]] || fail "bin/marchlab is not executable"
+# The program itself links no OpenImageIO: it loads lib/marchlab's module when it needs one.
+if ldd "$prefix/bin/marchlab" | grep -qi openimageio; then
+    fail "bin/marchlab links OpenImageIO (it should load lib/marchlab/marchlab_image_io.so)"
+fi
 # The scenes folder holds the scene files and their README, not the loader's sources.
 if ls "$prefix/share/marchlab/scenes" | grep -v -e '\.json$' -e '^README\.md$'; then
     fail "share/marchlab/scenes holds more than scene files"
@@ -84,4 +88,15 @@ set -e
     fail "the program alone said: $msg"
 [[ $(printf '%s\n' "$msg" | wc -l) -eq 1 ]] || fail "the program alone said more than a line: $msg"
 [[ ! -e marchlab-out ]] || fail "the program alone wrote marchlab-out/"
+
+# Without its image module, a render of minutes fails at once, before rendering, and writes
+# nothing (it never borrows the build tree's module).
+set +e
+msg=$(timeout 20 "$tmp/alone/bin/marchlab" render "$tmp/moved/share/marchlab/scenes/mandelbulb.json" \
+    --width 4096 --height 4096 --spp 64 -o x.png 2>&1)
+rc=$?
+set -e
+[[ $rc -eq 1 && "$msg" == *"cannot load marchlab's image module"* ]] ||
+    fail "a render without the image module exited $rc: $msg"
+[[ ! -e x.png ]] || fail "a render without the image module wrote x.png"
 echo "install test: installed, ran from $tmp/work, moved the prefix"
