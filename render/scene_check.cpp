@@ -497,7 +497,28 @@ ReferenceSupport dry_run(Backend b, Dry dry) {
     return r;
 }
 
-std::vector<ReferenceSupport> references_of(const scene::Scene& s) {
+} // namespace
+
+SceneReport check_scene(const scene::Scene& s, const scene::ImageSettings& image,
+                        const CheckOptions& opt) {
+    Analysis a = analyse(s, image, opt);
+    a.report.warnings = warnings_of(s, a, opt);
+    scene::Scene sized = s;
+    sized.image = image;
+    a.report.references = reference_support(sized);
+    return std::move(a.report);
+}
+
+std::vector<SceneWarning> scene_warnings(const scene::Scene& s, const scene::ImageSettings& image,
+                                         const CheckOptions& opt) {
+    try {
+        return warnings_of(s, analyse(s, image, opt), opt);
+    } catch (const Unsupported&) {
+        return {};
+    }
+}
+
+std::vector<ReferenceSupport> reference_support(const scene::Scene& s) {
     std::vector<ReferenceSupport> out;
     out.push_back(dry_run<std::runtime_error>(Backend::Embree, [&] {
         const reference::EmbreeTracer tracer(s); // refuses in its constructor
@@ -524,27 +545,6 @@ std::vector<ReferenceSupport> references_of(const scene::Scene& s) {
     }));
     out.back().installed = !reference::find_program("blender").empty();
     return out;
-}
-
-} // namespace
-
-SceneReport check_scene(const scene::Scene& s, const scene::ImageSettings& image,
-                        const CheckOptions& opt) {
-    Analysis a = analyse(s, image, opt);
-    a.report.warnings = warnings_of(s, a, opt);
-    scene::Scene sized = s;
-    sized.image = image;
-    a.report.references = references_of(sized);
-    return std::move(a.report);
-}
-
-std::vector<SceneWarning> scene_warnings(const scene::Scene& s, const scene::ImageSettings& image,
-                                         const CheckOptions& opt) {
-    try {
-        return warnings_of(s, analyse(s, image, opt), opt);
-    } catch (const Unsupported&) {
-        return {};
-    }
 }
 
 CheckOptions check_options(const Request& req) {

@@ -159,4 +159,9 @@ std::vector<SceneWarning> scene_warnings(const scene::Scene& s, const scene::Ima
 // what the reference cannot reach is reported beyond it.
 CheckOptions check_options(const Request& req);
 
+// Whether each reference takes s, asked of its own translation with nothing rendered (the dry
+// runs check_scene reports as SceneReport::references): Embree, POV-Ray, Blender, in that order.
+// The one list of what the references refuse, for `marchlab check` and `marchlab validate`.
+std::vector<ReferenceSupport> reference_support(const scene::Scene& s);
+
 } // namespace render

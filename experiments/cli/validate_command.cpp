@@ -13,8 +13,12 @@
 #include "render/backend.h"
 #include "scenes/loader.h"
 
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -34,6 +38,7 @@ struct ValidateArgs {
     MarchOptions march;
     validate::Thresholds limits;
     bool floors = false;
+    bool skip_unsupported = false; // record a scene a reference refuses, and go on
     bool quiet = false;
 
     // The references asked for, in the run's order (validate::reference_names()).
@@ -54,40 +59,92 @@ struct NamedImage {
 
 // "; --references povray can judge it (isosurface)": the references that take a scene that
 // `refused` will not, each with how it would render it.
-std::string who_can_judge(const scene::Scene& s, const std::string& refused) {
+std::string who_can_judge(const validate::Support& support, const std::string& refused) {
     std::vector<std::string> able;
     for (const auto& name : validate::reference_names())
-        if (name != refused && !validate::refusal(s, name)) able.push_back(name);
+        if (name != refused && !support.refusal(name)) able.push_back(name);
     if (able.empty()) return "; no reference can judge it (the marcher alone renders it)";
     if (able.size() == 1)
-        return "; --references " + able[0] + " can judge it (" + validate::method(s, able[0]) + ")";
+        return "; --references " + able[0] + " can judge it (" + support.method(able[0]) + ")";
     std::vector<std::string> each;
     for (const auto& name : able)
-        each.push_back("--references " + name + " (" + validate::method(s, name) + ")");
+        each.push_back("--references " + name + " (" + support.method(name) + ")");
     return "; " + text_file::join(each, " or ") + " can judge it";
 }
 
+// A scene to validate: loaded, what each reference makes of it, and why it is skipped
+// (--skip-unsupported) when a chosen reference refuses it.
+struct LoadedScene {
+    std::string path;
+    scene::Scene scene;
+    std::optional<validate::Support> support;
+    std::string skipped;
+};
+
 // Every scene loaded, and every reference asked whether it takes each, before anything is
-// rendered or written: a bad or refused scene costs no render and leaves no folder.
-std::vector<scene::Scene> load_scenes(const ValidateArgs& a) {
-    std::vector<scene::Scene> scenes;
+// rendered or written: a bad or refused scene costs no render and leaves no folder. With
+// --skip-unsupported a refused scene is kept as skipped, with the refusal as its reason.
+std::vector<LoadedScene> load_scenes(const ValidateArgs& a) {
+    std::vector<LoadedScene> scenes;
+    scenes.reserve(a.scenes.size());
     for (const auto& path : a.scenes) {
+        LoadedScene& l = scenes.emplace_back();
+        l.path = path;
         try {
-            scenes.push_back(scene::load_scene(path));
+            l.scene = scene::load_scene(path);
         } catch (const scene::SceneError& e) {
             throw CommandError(e.what());
         }
-        const scene::Scene& s = scenes.back();
-        for (const auto& ref : a.ordered_references())
-            if (const auto why = validate::refusal(s, ref))
-                throw CommandError("validate: " + path + ": " + ref + " cannot render " + *why +
-                                   who_can_judge(s, ref));
+        l.support.emplace(l.scene);
+        for (const auto& ref : a.ordered_references()) {
+            const auto why = l.support->refusal(ref);
+            if (!why) continue;
+            const std::string reason =
+                ref + " cannot render " + *why + who_can_judge(*l.support, ref);
+            if (!a.skip_unsupported)
+                throw CommandError("validate: " + path + ": " + reason +
+                                   "; --skip-unsupported records such a scene as not judged and "
+                                   "goes on");
+            l.skipped = reason;
+            break;
+        }
     }
     return scenes;
 }
 
+// Whether `dir` can be the output folder, asked before anything is rendered and without
+// making it: an existing folder this user can write into, or a path whose nearest existing
+// ancestor is one (not a file), on a writable file system. Throws CommandError.
+void check_out_dir(const std::string& dir) {
+    std::error_code ec;
+    const fs::path full = fs::absolute(dir, ec).lexically_normal();
+    fs::path p = full;
+    while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) {
+        if (fs::is_symlink(fs::symlink_status(p, ec))) break; // a dangling link: not a folder
+        p = p.parent_path();
+    }
+    const std::string what = "validate: --out " + dir + ": cannot create the output directory: ";
+    if (!fs::exists(p, ec))
+        throw CommandError(what + p.string() + " is a dangling link or cannot be read");
+    if (!fs::is_directory(p, ec))
+        throw CommandError(what + p.string() + (p == full ? " is a file" : " is not a folder"));
+    if (::access(p.c_str(), W_OK | X_OK) != 0)
+        throw CommandError(what + p.string() + " is not writable");
+    struct statvfs fsinfo {};
+    if (::statvfs(p.c_str(), &fsinfo) == 0 && (fsinfo.f_flag & ST_RDONLY))
+        throw CommandError(what + p.string() + " is on a read-only file system");
+    if (p == full) return; // an existing, writable folder
+    // A privileged user passes access() where the kernel still refuses a folder (/proc, /sys):
+    // make a uniquely named folder there and remove it at once, so that nothing is left.
+    std::string probe = (p / ".marchlab-validate-XXXXXX").string();
+    if (!::mkdtemp(probe.data()))
+        throw CommandError(what + "no folder can be made in " + p.string());
+    fs::remove(probe, ec);
+}
+
 validate::SceneResult validate_scene(const std::string& path, const scene::Scene& s,
-                                     const ValidateArgs& a, const marcher::Preset& preset,
+                                     const validate::Support& support, const ValidateArgs& a,
+                                     const marcher::Preset& preset,
                                      const validate::Thresholds& limits,
                                      std::vector<NamedImage>& images) {
     scene::ImageSettings image = a.image.apply(s.image);
@@ -121,18 +178,16 @@ validate::SceneResult validate_scene(const std::string& path, const scene::Scene
     r.mean_steps = out[0].mean_steps;
     r.extent = validate::scene_extent(s);
     r.methods = {a.march.preset + " preset"};
-    for (const auto& ref : refs) r.methods.push_back(validate::method(s, ref));
-    r.isosurfaces = validate::povray_isosurfaces(s);
+    for (const auto& ref : refs) r.methods.push_back(support.method(ref));
+    r.isosurfaces = support.povray_isosurfaces();
     for (size_t i = 0; i < out.size(); ++i) {
         r.seconds.push_back(out[i].seconds);
         for (size_t j = i + 1; j < out.size(); ++j) {
-            validate::PairResult p;
-            p.a = names[i], p.b = names[j];
-            p.cmp = validate::compare(out[i].image, out[j].image, r.extent, out[j].depth_bound,
-                                      out[j].tessellation_bound);
-            p.judged = limits.judges(p.cmp);
-            p.failures = limits.failures(p.cmp);
-            r.pairs.push_back(std::move(p));
+            r.pairs.push_back(validate::judge_pair(names[i], names[j],
+                                                   validate::compare(out[i].image, out[j].image,
+                                                                     r.extent, out[j].depth_bound,
+                                                                     out[j].tessellation_bound),
+                                                   limits));
         }
     }
 
@@ -143,7 +198,7 @@ validate::SceneResult validate_scene(const std::string& path, const scene::Scene
                              error_captions = {"mask: marcher / " + names[1]};
     for (size_t i = 0; i < out.size(); ++i) colours.push_back(validate::colour(out[i].image));
     for (size_t i = 1; i < out.size(); ++i) {
-        captions.push_back(validate::caption(s, names[i]));
+        captions.push_back(support.caption(names[i]));
         errors.push_back(validate::dz_heatmap(out[0].image, out[i].image));
         error_captions.push_back("|dZ| marcher / " + names[i]);
         images.push_back({r.name + "_mask_" + names[i] + ".png",
@@ -195,7 +250,8 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
         throw CommandError("validate: --references: expected one or more of embree, povray, "
                            "blender",
                            cli::kUsageExit);
-    const std::vector<scene::Scene> scenes = load_scenes(a);
+    const std::vector<LoadedScene> scenes = load_scenes(a);
+    check_out_dir(a.out);
 
     validate::Run run;
     run.command = run_info::command_line(inv.argc, inv.argv);
@@ -211,22 +267,36 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
                       {"march", run_info::to_json(preset.march)},
                       {"compile", run_info::to_json(preset.compile)},
                       {"spp", 1},
-                      {"threads", a.threads},
+                      {"threads", cli::threads_used(a.threads)},
                       {"references", refs},
                       {"reference_max_distance", "t_max"}};
     std::vector<NamedImage> images;
     std::vector<std::string> failed;
-    for (size_t k = 0; k < scenes.size(); ++k) {
-        const std::string& path = a.scenes[k];
-        validate::SceneResult r = validate_scene(path, scenes[k], a, preset, limits, images);
+    for (const LoadedScene& l : scenes) {
+        if (!l.skipped.empty()) {
+            validate::SceneResult r;
+            r.scene = l.path;
+            r.name = fs::path(l.path).stem().string();
+            r.skipped = l.skipped;
+            if (!a.quiet) std::printf("%s: not judged: %s\n", l.path.c_str(), l.skipped.c_str());
+            run.scenes.push_back(std::move(r));
+            continue;
+        }
+        validate::SceneResult r =
+            validate_scene(l.path, l.scene, *l.support, a, preset, limits, images);
         if (!a.quiet)
             for (const auto& p : r.pairs) {
                 const validate::Comparison& c = p.cmp;
-                std::printf("%s: %dx%d, %s / %s: mask %.4f%%, different surface %.4f%%, |dZ| p99 "
-                            "%.2e (%.2e of extent), normal p99 %.3f deg, PSNR %.1f dB",
-                            path.c_str(), r.width, r.height, p.a.c_str(), p.b.c_str(),
-                            c.mask_disagreement_percent(), c.different_surface_percent(), c.dz.p99,
-                            c.dz_relative.p99, c.normal_deg.p99, c.psnr);
+                std::printf("%s: %dx%d, %s / %s: mask %.4f%%, different surface %.4f%%",
+                            l.path.c_str(), r.width, r.height, p.a.c_str(), p.b.c_str(),
+                            c.mask_disagreement_percent(), c.different_surface_percent());
+                if (c.measured())
+                    std::printf(", |dZ| p99 %.2e (%.2e of extent), normal p99 %.3f deg", c.dz.p99,
+                                c.dz_relative.p99, c.normal_deg.p99);
+                else
+                    std::printf(", |dZ| p99 n/a, normal p99 n/a (no common hits on the same "
+                                "surface)");
+                std::printf(", PSNR %.1f dB", c.psnr);
                 if (c.within_bound_percent)
                     std::printf(", %.2f%% within the tessellation bound", *c.within_bound_percent);
                 std::printf(": %s\n", p.verdict() == "fail" ? "FAIL" : p.verdict().c_str());
@@ -244,12 +314,15 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
         throw CommandError("validation failed for " + text_file::join(failed) + " (details in " +
                            report + ")");
     if (!a.quiet) {
-        if (limits.any())
-            std::printf("validate: %s, by %s\n", run.verdict().c_str(),
-                        run.thresholds_text().c_str());
+        const std::string by = run.thresholds_text(), unapplied = run.unapplied_text();
+        if (limits.any() && by != "none")
+            std::printf("validate: %s, by %s\n", run.verdict().c_str(), by.c_str());
+        else if (limits.any())
+            std::printf("validate: %s: no threshold applied to any pair\n", run.verdict().c_str());
         else
             std::printf("validate: not judged (no thresholds given; --floors applies the floors "
                         "for exact references)\n");
+        if (!unapplied.empty()) std::printf("validate: %s\n", unapplied.c_str());
         std::printf("validate: report in %s\n", report.c_str());
     }
 }
@@ -316,6 +389,10 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
                     "Pairs with Blender: fail when fewer than this % of the common hits on the "
                     "same surface lie within the depth error its tessellation explains")
         ->transform(cli::number_range(0, 100));
+    cmd->add_flag("--skip-unsupported", args->skip_unsupported,
+                  "Record a scene that a chosen reference cannot render as \"not judged: <why>\" "
+                  "in the report and go on with the others (default: refuse the run before "
+                  "rendering anything)");
     cli::add_quiet_flag(cmd, args->quiet, "No per-pair lines, no verdict and no report line");
     cmd->callback([args, inv] { run_validate(*args, inv); });
 }

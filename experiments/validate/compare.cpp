@@ -19,8 +19,10 @@ Spread spread(std::vector<double> v) {
 }
 
 nlohmann::json Comparison::to_json() const {
-    auto j = [](const Spread& s) {
-        return nlohmann::json{{"median", s.median}, {"p99", s.p99}, {"max", s.max}};
+    const bool m = measured();
+    auto j = [m](const Spread& s) {
+        return m ? nlohmann::json{{"median", s.median}, {"p99", s.p99}, {"max", s.max}}
+                 : nlohmann::json();
     };
     return {{"pixels", pixels},
             {"only_a", only_a},
@@ -35,11 +37,11 @@ nlohmann::json Comparison::to_json() const {
             {"dz_relative", j(dz_relative)},
             {"normal_deg", j(normal_deg)},
             {"psnr_db", psnr},
+            {"tessellated", tessellated},
             {"within_bound_percent",
              within_bound_percent ? nlohmann::json(*within_bound_percent) : nlohmann::json()},
-            {"bound_relative", within_bound_percent ? j(bound_relative) : nlohmann::json()},
-            {"tessellation_relative",
-             within_bound_percent ? j(tessellation_relative) : nlohmann::json()}};
+            {"bound_relative", tessellated ? j(bound_relative) : nlohmann::json()},
+            {"tessellation_relative", tessellated ? j(tessellation_relative) : nlohmann::json()}};
 }
 
 Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
@@ -85,8 +87,9 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
     }
     c.dz = spread(dz), c.dz_relative = spread(rel), c.normal_deg = spread(ang);
     if (!b_depth_bound.empty()) {
-        c.within_bound_percent =
-            c.same_surface() ? 100.0 * double(within) / double(c.same_surface()) : 100.0;
+        c.tessellated = true;
+        if (c.measured())
+            c.within_bound_percent = 100.0 * double(within) / double(c.same_surface());
         c.bound_relative = spread(bound);
         c.tessellation_relative = spread(tess);
     }

@@ -24,7 +24,8 @@ struct Spread {
     double median = 0.0, p99 = 0.0, max = 0.0;
 };
 
-// Median, 99th percentile (nearest rank) and maximum; zeros for no values.
+// Median, 99th percentile (nearest rank) and maximum; zeros for no values (Comparison says
+// where there were none: measured()).
 Spread spread(std::vector<double> values);
 
 struct Comparison {
@@ -33,17 +34,22 @@ struct Comparison {
     long long both = 0;               // common hits, whichever surfaces
     long long different_surface = 0;  // common hits on different top-level surfaces (ids)
     double extent = 1.0;              // the scene's size, for relative depth errors
-    // The rest over common hits on the same surface (both - different_surface):
+    // The rest over common hits on the same surface (both - different_surface); with none
+    // (!measured()) they are absent: zeros here, null in to_json, "n/a" in reports, and no
+    // depth, normal or in-bound limit judges the pair.
     Spread dz;          // |Z_a - Z_b|
     Spread dz_relative; // dz / extent
     Spread normal_deg;  // angle between the normals, degrees
     double psnr = 0.0;  // colour, over all pixels, in dB (OpenImageIO's)
-    // b tessellated: % of same-surface hits with |dZ| within b's depth bound, that bound /
-    // extent, and the part of it that tessellation alone explains / extent.
+    // b tessellated (Blender: compare() was given its depth bound): % of same-surface hits with
+    // |dZ| within b's depth bound (none without same-surface hits), that bound / extent, and
+    // the part of it that tessellation alone explains / extent.
+    bool tessellated = false;
     std::optional<double> within_bound_percent;
     Spread bound_relative, tessellation_relative;
 
     long long same_surface() const { return both - different_surface; }
+    bool measured() const { return same_surface() > 0; } // dz, normal_deg and the bound are
     // Of all pixels, as the mask disagreement.
     double mask_disagreement_percent() const { return percent(only_a + only_b); }
     double different_surface_percent() const { return percent(different_surface); }

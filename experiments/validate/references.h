@@ -2,18 +2,14 @@
 // scene: how it renders it (the captions of the contact sheet and the summary table), and
 // whether it can at all (the refusal names the node, and validate names a reference that can).
 //
-// Whether a reference can render a scene is asked of its own translation of the scene, with
-// nothing rendered: Embree's tracer construction, POV-Ray's SDL writer, Blender's export (at a
-// coarse tessellation, which changes no refusal). So the answer is the reference's, not a
-// second list of rules that could drift from it.
+// Both are read from render::reference_support (render/scene_check.h), the dry runs of each
+// reference's own translation of the scene that `marchlab check` reports too: one list of
+// what the references refuse, not a second set of rules that could drift from it.
 //
 // Header only: the experiments' CMake target lists its sources, and this is small.
 #pragma once
 
-#include "reference/blender/scene_export.h"
-#include "reference/embree/tracer.h"
-#include "reference/povray/isosurface_writer.h"
-#include "reference/povray/sdl_writer.h"
+#include "render/scene_check.h"
 #include "scenes/scene_desc.h"
 
 #include <optional>
@@ -28,55 +24,53 @@ inline const std::vector<std::string>& reference_names() {
     return names;
 }
 
-// The top-level surfaces POV-Ray renders as isosurfaces (its root finder, not an exact
-// object: reference/povray/sdl_writer.h), as "surfaces[1], surfaces[3]"; empty when none.
-inline std::string povray_isosurfaces(const scene::Scene& s) {
-    std::string paths;
-    for (const auto& n : s.surfaces)
-        if (reference::povray::needs_function(n)) paths += (paths.empty() ? "" : ", ") + n.path;
-    return paths;
-}
-
-// How `reference` renders s: "exact" (Embree; POV-Ray's own objects), "isosurface" (POV-Ray
-// when any surface has no exact form), "meshes" (Blender).
-inline std::string method(const scene::Scene& s, const std::string& reference) {
-    if (reference == "blender") return "meshes";
-    if (reference == "povray" && !povray_isosurfaces(s).empty()) return "isosurface";
-    return "exact";
-}
-
-// "Embree (exact)", "POV-Ray (isosurface)", "Blender (meshes)".
-inline std::string caption(const scene::Scene& s, const std::string& reference) {
-    const std::string name = reference == "embree"    ? "Embree"
-                             : reference == "povray"  ? "POV-Ray"
-                             : reference == "blender" ? "Blender"
-                                                      : reference;
-    return name + " (" + method(s, reference) + ")";
-}
-
-// Why `reference` cannot render s, in its own words and naming the node ("surfaces[1]:
-// smooth_union with k > 0 has no analytic form"); nothing when it can.
-inline std::optional<std::string> refusal(const scene::Scene& s, const std::string& reference) {
-    try {
-        if (reference == "embree") {
-            const reference::EmbreeTracer tracer(s);
-        } else if (reference == "povray") {
-            reference::povray::SdlOptions opt;
-            opt.trace_file.clear(); // the scene alone
-            (void)reference::povray::to_sdl(s, opt);
-        } else if (reference == "blender") {
-            reference::blender::ExportOptions opt;
-            opt.tessellation = {8, 4, 8, 1e3, 1};
-            (void)reference::blender::export_scene(s, opt);
-        }
-    } catch (const reference::UnsupportedScene& e) {
-        return e.what();
-    } catch (const reference::povray::Unsupported& e) {
-        return e.what();
-    } catch (const reference::blender::Unsupported& e) {
-        return e.what();
+// What each reference makes of one scene: render::reference_support's answers, asked by name.
+class Support {
+public:
+    explicit Support(const scene::Scene& s) : refs_(render::reference_support(s)) {
+        if (const render::ReferenceSupport* r = find("povray"))
+            for (const int i : r->isosurfaces)
+                isosurfaces_ += (isosurfaces_.empty() ? "" : ", ") + s.surfaces.at(size_t(i)).path;
     }
-    return std::nullopt;
-}
+
+    // Why `reference` cannot render the scene, in its own words and naming the node
+    // ("surfaces[1]: smooth_union with k > 0 has no analytic form"); nothing when it can.
+    std::optional<std::string> refusal(const std::string& reference) const {
+        const render::ReferenceSupport* r = find(reference);
+        if (!r || r->renders) return std::nullopt;
+        return r->refusal;
+    }
+
+    // The top-level surfaces POV-Ray renders as isosurfaces (its root finder, not an exact
+    // object: reference/povray/sdl_writer.h), as "surfaces[1], surfaces[3]"; empty when none.
+    const std::string& povray_isosurfaces() const { return isosurfaces_; }
+
+    // How `reference` renders the scene: "exact" (Embree; POV-Ray's own objects), "isosurface"
+    // (POV-Ray when any surface has no exact form), "meshes" (Blender).
+    std::string method(const std::string& reference) const {
+        if (reference == "blender") return "meshes";
+        if (reference == "povray" && !povray_isosurfaces().empty()) return "isosurface";
+        return "exact";
+    }
+
+    // "Embree (exact)", "POV-Ray (isosurface)", "Blender (meshes)".
+    std::string caption(const std::string& reference) const {
+        const std::string name = reference == "embree"    ? "Embree"
+                                 : reference == "povray"  ? "POV-Ray"
+                                 : reference == "blender" ? "Blender"
+                                                          : reference;
+        return name + " (" + method(reference) + ")";
+    }
+
+private:
+    const render::ReferenceSupport* find(const std::string& reference) const {
+        for (const auto& r : refs_)
+            if (render::backend_name(r.backend) == reference) return &r;
+        return nullptr;
+    }
+
+    std::vector<render::ReferenceSupport> refs_;
+    std::string isosurfaces_;
+};
 
 } // namespace validate

@@ -14,21 +14,28 @@ namespace {
 
 using text_file::fmt;
 
-// Every limit: its member, its name in summary.json, and how summary.md states it.
+// Every limit: its member, its name in summary.json and its option, how summary.md names the
+// quantity, and which side it bounds.
 struct Limit {
     std::optional<double> Thresholds::*member;
     const char* key;
-    const char* text; // followed by the value and the unit
+    const char* option;
+    const char* name; // followed by the comparison, the value and the unit
     const char* unit;
+    bool is_max; // a maximum (<=), else a minimum (>=)
 };
 const Limit kLimits[] = {
-    {&Thresholds::max_mask_percent, "max_mask_percent", "mask disagreement <=", " %"},
-    {&Thresholds::max_id_percent, "max_id_percent", "both hit, different surface <=", " %"},
-    {&Thresholds::max_dz_p99_relative, "max_dz_p99_relative", "p99 |dZ| / extent <=", ""},
-    {&Thresholds::max_normal_p99_deg, "max_normal_p99_deg", "p99 normal error <=", "°"},
-    {&Thresholds::min_psnr_db, "min_psnr_db", "PSNR >=", " dB"},
-    {&Thresholds::min_within_bound_percent, "min_within_bound_percent",
-     "common hits within the tessellation bound >=", " %"},
+    {&Thresholds::max_mask_percent, "max_mask_percent", "--max-mask-percent", "mask disagreement",
+     " %", true},
+    {&Thresholds::max_id_percent, "max_id_percent", "--max-id-percent", "different-surface hits",
+     " %", true},
+    {&Thresholds::max_dz_p99_relative, "max_dz_p99_relative", "--max-dz-p99", "p99 |dZ| / extent",
+     "", true},
+    {&Thresholds::max_normal_p99_deg, "max_normal_p99_deg", "--max-normal-p99", "p99 normal error",
+     "°", true},
+    {&Thresholds::min_psnr_db, "min_psnr_db", "--min-psnr", "PSNR", " dB", false},
+    {&Thresholds::min_within_bound_percent, "min_within_bound_percent", "--min-within-bound",
+     "same-surface hits within the tessellation bound", " %", false},
 };
 
 // As a person writes a limit: 0.1, 40, 1e-4, 2.5e-12 (not %g's 0.0001).
@@ -43,8 +50,35 @@ std::string number(double v) {
     return mantissa + "e-" + exponent;
 }
 
+// "mask disagreement <= 0.1 %"; "no mask disagreement" (a zero maximum of a share), "all
+// same-surface hits within the tessellation bound" (a 100 % minimum).
 std::string stated(const Limit& l, double value) {
-    return std::string(l.text) + " " + number(value) + l.unit;
+    const bool share = std::string(l.unit) == " %";
+    if (share && l.is_max && value == 0.0) return std::string("no ") + l.name;
+    if (share && !l.is_max && value == 100.0) return std::string("all ") + l.name;
+    return std::string(l.name) + (l.is_max ? " <= " : " >= ") + number(value) + l.unit;
+}
+
+// "p99 |dZ| / extent 3.2e-08 > 1e-12": what failed, measured against its limit.
+std::string failed(const Limit& l, double measured, double limit, const char* format) {
+    return std::string(l.name) + " " + fmt(format, measured) + l.unit + (l.is_max ? " > " : " < ") +
+           number(limit) + l.unit;
+}
+
+const Limit& limit(const char* key) {
+    for (const Limit& l : kLimits)
+        if (std::string(l.key) == key) return l;
+    throw std::logic_error(std::string("no limit ") + key);
+}
+
+// Whether a set limit applies to c (before the no-common-hits rule).
+bool applies(const Limit& l, const Comparison& c) {
+    const std::string k = l.key;
+    if (k == "max_mask_percent") return true;
+    if (k == "max_id_percent") return c.both > 0;
+    if (k == "min_within_bound_percent") return c.tessellated && c.measured();
+    if (k == "min_psnr_db") return !c.tessellated;
+    return !c.tessellated && c.measured(); // depth and normal
 }
 
 } // namespace
@@ -78,35 +112,39 @@ std::string Thresholds::text() const {
     return parts.empty() ? "none" : text_file::join(parts);
 }
 
-bool Thresholds::judges(const Comparison& c) const {
-    if (max_mask_percent || max_id_percent) return true;
-    if (c.within_bound_percent) return bool(min_within_bound_percent);
-    return max_dz_p99_relative || max_normal_p99_deg || min_psnr_db;
+std::vector<std::string> Thresholds::judging(const Comparison& c) const {
+    std::vector<std::string> keys;
+    const std::vector<std::string> failing = failures(c);
+    for (const Limit& l : kLimits) {
+        if (!(this->*l.member) || !applies(l, c)) continue;
+        // No common hits: only a limit that fails judges (one renderer hits, the other not).
+        if (c.both == 0 && std::none_of(failing.begin(), failing.end(), [&](const std::string& f) {
+                return f.rfind(std::string(l.name) + " ", 0) == 0;
+            }))
+            continue;
+        keys.push_back(l.key);
+    }
+    return keys;
 }
 
 std::vector<std::string> Thresholds::failures(const Comparison& c) const {
     std::vector<std::string> f;
-    if (max_mask_percent && c.mask_disagreement_percent() > *max_mask_percent)
-        f.push_back("mask disagreement " + fmt("%.4g", c.mask_disagreement_percent()) + "% > " +
-                    fmt("%.4g", *max_mask_percent) + "%");
-    if (max_id_percent && c.different_surface_percent() > *max_id_percent)
-        f.push_back("both hit, different surface " + fmt("%.4g", c.different_surface_percent()) +
-                    "% > " + fmt("%.4g", *max_id_percent) + "%");
-    if (c.within_bound_percent) { // tessellated: its meshes, not the surfaces, set dZ
-        if (min_within_bound_percent && *c.within_bound_percent < *min_within_bound_percent)
-            f.push_back("common hits within the tessellation bound " +
-                        fmt("%.4g", *c.within_bound_percent) + "% < " +
-                        fmt("%.4g", *min_within_bound_percent) + "%");
+    const auto check = [&](const char* key, double measured, const char* format) {
+        const Limit& l = limit(key);
+        const std::optional<double>& v = this->*l.member;
+        if (!v || !applies(l, c)) return;
+        if (l.is_max ? measured > *v : measured < *v) f.push_back(failed(l, measured, *v, format));
+    };
+    check("max_mask_percent", c.mask_disagreement_percent(), "%.4g");
+    check("max_id_percent", c.different_surface_percent(), "%.4g");
+    if (c.tessellated) { // its meshes, not the surfaces, set dZ
+        if (c.within_bound_percent)
+            check("min_within_bound_percent", *c.within_bound_percent, "%.4g");
         return f;
     }
-    if (max_dz_p99_relative && c.dz_relative.p99 > *max_dz_p99_relative)
-        f.push_back("p99 |dZ|/extent " + fmt("%.3g", c.dz_relative.p99) + " > " +
-                    fmt("%.3g", *max_dz_p99_relative));
-    if (max_normal_p99_deg && c.normal_deg.p99 > *max_normal_p99_deg)
-        f.push_back("p99 normal error " + fmt("%.3g", c.normal_deg.p99) + " deg > " +
-                    fmt("%.3g", *max_normal_p99_deg));
-    if (min_psnr_db && c.psnr < *min_psnr_db)
-        f.push_back("PSNR " + fmt("%.3g", c.psnr) + " dB < " + fmt("%.3g", *min_psnr_db));
+    check("max_dz_p99_relative", c.dz_relative.p99, "%.3g");
+    check("max_normal_p99_deg", c.normal_deg.p99, "%.3g");
+    check("min_psnr_db", c.psnr, "%.3g");
     return f;
 }
 
@@ -117,19 +155,43 @@ nlohmann::json Thresholds::to_json() const {
     return j;
 }
 
-std::string PairResult::verdict() const {
-    return !judged ? "not judged" : failures.empty() ? "pass" : "fail";
+PairResult judge_pair(std::string a, std::string b, const Comparison& c, const Thresholds& limits) {
+    PairResult p;
+    p.a = std::move(a), p.b = std::move(b), p.cmp = c;
+    p.judged_by = limits.judging(c);
+    p.judged = !p.judged_by.empty();
+    p.failures = limits.failures(c);
+    return p;
 }
 
-std::string verdict_of(const std::vector<PairResult>& pairs) {
-    size_t judged = 0;
-    for (const auto& p : pairs) {
-        if (!p.failures.empty()) return "fail";
+std::string PairResult::verdict() const {
+    if (!failures.empty()) return "fail";
+    if (judged) return "pass";
+    return cmp.both == 0 ? "not judged (no common hits)" : "not judged";
+}
+
+namespace {
+
+struct Tally {
+    size_t pairs = 0, judged = 0, failed = 0, without_hits = 0;
+    void add(const PairResult& p) {
+        ++pairs;
         judged += p.judged;
+        failed += !p.failures.empty();
+        without_hits += p.cmp.both == 0;
     }
-    if (judged == 0) return "not judged";
-    if (judged == pairs.size()) return "pass";
-    return "pass (" + std::to_string(judged) + " of " + std::to_string(pairs.size()) +
+};
+
+} // namespace
+
+std::string verdict_of(const std::vector<PairResult>& pairs) {
+    Tally t;
+    for (const auto& p : pairs) t.add(p);
+    if (t.failed) return "fail";
+    if (t.judged == 0)
+        return t.pairs && t.without_hits == t.pairs ? "not judged (no common hits)" : "not judged";
+    if (t.judged == t.pairs) return "pass";
+    return "pass (" + std::to_string(t.judged) + " of " + std::to_string(t.pairs) +
            " pairs judged)";
 }
 
@@ -137,6 +199,10 @@ bool SceneResult::failed() const {
     for (const auto& p : pairs)
         if (!p.failures.empty()) return true;
     return false;
+}
+
+std::string SceneResult::verdict() const {
+    return skipped.empty() ? verdict_of(pairs) : "not judged: " + skipped;
 }
 
 Thresholds Run::applied() const {
@@ -151,20 +217,92 @@ nlohmann::json Run::sources() const {
     return j;
 }
 
+namespace {
+
+// Whether the limit judged any pair of the run.
+bool judged_any(const Run& run, const Limit& l) {
+    for (const auto& s : run.scenes)
+        for (const auto& p : s.pairs)
+            if (std::find(p.judged_by.begin(), p.judged_by.end(), l.key) != p.judged_by.end())
+                return true;
+    return false;
+}
+
+} // namespace
+
 std::string Run::thresholds_text() const {
     const Thresholds t = applied();
     std::vector<std::string> parts;
     for (const Limit& l : kLimits)
-        if (t.*l.member)
+        if (t.*l.member && judged_any(*this, l))
             parts.push_back(stated(l, *(t.*l.member)) + " (" +
                             (given.*l.member ? "given" : "floors") + ")");
     return parts.empty() ? "none" : text_file::join(parts);
 }
 
+std::string Run::unapplied_text() const {
+    size_t exact = 0, meshes = 0;
+    for (const auto& s : scenes)
+        for (const auto& p : s.pairs) (p.cmp.tessellated ? meshes : exact) += 1;
+    // Each given limit that judged nothing, grouped by why: the first of each group's words
+    // follow its options.
+    std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+    const auto add = [&](const std::string& why, const char* option) {
+        for (auto& [w, options] : groups)
+            if (w == why) return options.push_back(option);
+        groups.push_back({why, {option}});
+    };
+    for (const Limit& l : kLimits) {
+        if (!(given.*l.member) || judged_any(*this, l)) continue;
+        const std::string k = l.key;
+        if (exact + meshes == 0)
+            add("judged no pair: no pair was rendered", l.option);
+        else if (k == "min_within_bound_percent" && meshes == 0)
+            add("applies only to pairs with Blender (meshes), and none was rendered", l.option);
+        else if (k != "min_within_bound_percent" && k != "max_mask_percent" &&
+                 k != "max_id_percent" && exact == 0)
+            add("not apply to pairs with Blender (meshes); --min-within-bound does", l.option);
+        else
+            add(k == "max_mask_percent" || k == "min_psnr_db"
+                    ? "judged no pair: no pair has common hits"
+                    : "judged no pair: no pair it applies to has common hits on the same surface",
+                l.option);
+    }
+    std::vector<std::string> lines;
+    for (const auto& [why, options] : groups) {
+        std::string who =
+            options.size() == 1
+                ? options[0]
+                : text_file::join({options.begin(), options.end() - 1}) + " and " + options.back();
+        if (why.rfind("not apply", 0) == 0)
+            lines.push_back(who + (options.size() == 1 ? " does " : " do ") + why);
+        else if (why.rfind("applies", 0) == 0)
+            lines.push_back(who + (options.size() == 1 ? " applies" : " apply") + why.substr(7));
+        else
+            lines.push_back(who + " " + why);
+    }
+    return text_file::join(lines, "; ");
+}
+
 std::string Run::verdict() const {
-    std::vector<PairResult> all;
-    for (const auto& s : scenes) all.insert(all.end(), s.pairs.begin(), s.pairs.end());
-    return verdict_of(all);
+    Tally t;
+    size_t skipped = 0;
+    for (const auto& s : scenes) {
+        skipped += !s.skipped.empty();
+        for (const auto& p : s.pairs) t.add(p);
+    }
+    if (t.failed) return "fail";
+    if (t.judged == 0)
+        return t.pairs && t.without_hits == t.pairs && !skipped ? "not judged (no common hits)"
+                                                                : "not judged";
+    std::vector<std::string> notes;
+    if (t.judged < t.pairs)
+        notes.push_back(std::to_string(t.judged) + " of " + std::to_string(t.pairs) +
+                        " pairs judged");
+    if (skipped)
+        notes.push_back(std::to_string(skipped) + " of " + std::to_string(scenes.size()) +
+                        " scenes not judged");
+    return notes.empty() ? "pass" : "pass (" + text_file::join(notes, "; ") + ")";
 }
 
 void write_report(const Run& run, const std::string& dir) {
@@ -173,6 +311,7 @@ void write_report(const Run& run, const std::string& dir) {
         names += (i > 1 ? (i + 1 == run.renderers.size() ? " and " : ", ") : "") + run.renderers[i];
     const Thresholds applied = run.applied();
     const std::string verdict = run.verdict();
+    const std::string unapplied = run.unapplied_text();
     std::ostringstream md;
     md << "# Validation: " << run.renderers.at(0) << " against " << names << "\n\n"
        << "Pixel-centre rays (1 sample per pixel); every pair of renderers compared per pixel. "
@@ -193,10 +332,15 @@ void write_report(const Run& run, const std::string& dir) {
           "|dZ| lies within the error that Blender's tessellation explains "
           "(reference/blender/render_blender.h), \"bound p99\" that bound's 99th percentile "
           "over the extent, and \"tess. p99\" the 99th percentile of its part that "
-          "tessellation alone explains, next to the measured p99 / extent.\n\n"
+          "tessellation alone explains, next to the measured p99 / extent. Where a pair has no "
+          "common hits on the same surface, its depth, normal and in-bound statistics are "
+          "\"n/a\": there is nothing to measure them over.\n\n"
        << "A pair is judged when a threshold applies to it (pairs with Blender: the mask, "
-          "different-surface and in-bound ones only), and \"not judged\" otherwise: no "
-          "threshold, no verdict. `--floors` applies the floors for exact references ("
+          "different-surface and in-bound ones only; the depth, normal and in-bound ones need "
+          "common hits on the same surface), and \"not judged\" otherwise: no threshold, no "
+          "verdict. A pair with no common hits is \"not judged (no common hits)\" unless it "
+          "fails a threshold; it never passes. The thresholds line lists those that judged a "
+          "pair. `--floors` applies the floors for exact references ("
        << Thresholds::floors().text()
        << "); a threshold given on the command line replaces its floor.\n\n"
        << "- command: `" << run.command << "`\n"
@@ -204,6 +348,7 @@ void write_report(const Run& run, const std::string& dir) {
        << "- host: " << run.host << "\n"
        << "- parameters: `" << run.parameters.dump() << "`\n"
        << "- thresholds: " << run.thresholds_text() << "\n"
+       << (unapplied.empty() ? "" : "- not applied: " + unapplied + "\n")
        << "- verdict: " << verdict
        << (applied.any() ? ""
                          : " (no thresholds given: `--floors` applies the floors for exact "
@@ -226,24 +371,34 @@ void write_report(const Run& run, const std::string& dir) {
             return m.empty() ? renderer : renderer + " (" + m + ")";
         };
         nlohmann::json pairs = nlohmann::json::array();
+        if (!s.skipped.empty()) { // its name, 18 empty cells and its verdict
+            md << "| " << s.name << " |";
+            for (int i = 0; i < 18; ++i) md << " |";
+            md << " " << s.verdict() << " |\n";
+        }
         for (const auto& p : s.pairs) {
             const Comparison& c = p.cmp;
             const std::string v = p.verdict();
+            // Statistics over the same-surface hits: "n/a" where there are none.
+            const auto stat = [&](const char* format, double x, bool shown = true) {
+                return !shown ? std::string() : c.measured() ? fmt(format, x) : std::string("n/a");
+            };
             md << "| " << s.name << " | " << s.width << "x" << s.height << " | " << label(p.a)
                << " / " << label(p.b) << " | " << c.only_a << " | " << c.only_b << " | "
                << fmt("%.4f", c.mask_disagreement_percent()) << " | " << c.different_surface
                << " | " << fmt("%.4f", c.different_surface_percent()) << " | "
-               << fmt("%.2e", c.dz.median) << " | " << fmt("%.2e", c.dz.p99) << " | "
-               << fmt("%.2e", c.dz.max) << " | " << fmt("%.2e", c.dz_relative.p99) << " | "
-               << (c.within_bound_percent ? fmt("%.2e", c.tessellation_relative.p99) : "") << " | "
-               << fmt("%.4f", c.normal_deg.median) << " | " << fmt("%.3f", c.normal_deg.p99)
-               << " | " << fmt("%.2f", c.normal_deg.max) << " | " << fmt("%.1f", c.psnr) << " | "
-               << (c.within_bound_percent ? fmt("%.2f", *c.within_bound_percent) : "") << " | "
-               << (c.within_bound_percent ? fmt("%.2e", c.bound_relative.p99) : "") << " | "
+               << stat("%.2e", c.dz.median) << " | " << stat("%.2e", c.dz.p99) << " | "
+               << stat("%.2e", c.dz.max) << " | " << stat("%.2e", c.dz_relative.p99) << " | "
+               << stat("%.2e", c.tessellation_relative.p99, c.tessellated) << " | "
+               << stat("%.4f", c.normal_deg.median) << " | " << stat("%.3f", c.normal_deg.p99)
+               << " | " << stat("%.2f", c.normal_deg.max) << " | " << fmt("%.1f", c.psnr) << " | "
+               << stat("%.2f", c.within_bound_percent.value_or(0.0), c.tessellated) << " | "
+               << stat("%.2e", c.bound_relative.p99, c.tessellated) << " | "
                << (v == "fail" ? "**fail**" : v) << " |\n";
             nlohmann::json j = c.to_json();
             j["a"] = p.a, j["b"] = p.b, j["a_method"] = method(p.a), j["b_method"] = method(p.b);
-            j["judged"] = p.judged, j["verdict"] = v, j["failures"] = p.failures;
+            j["judged"] = p.judged, j["judged_by"] = p.judged_by, j["verdict"] = v;
+            j["failures"] = p.failures;
             pairs.push_back(j);
         }
         nlohmann::json seconds = nlohmann::json::object(), methods = nlohmann::json::object();
@@ -251,20 +406,26 @@ void write_report(const Run& run, const std::string& dir) {
             seconds[run.renderers[i]] = s.seconds[i];
         for (size_t i = 0; i < s.methods.size() && i < run.renderers.size(); ++i)
             methods[run.renderers[i]] = s.methods[i];
-        scenes.push_back({{"scene", s.scene},
-                          {"width", s.width},
-                          {"height", s.height},
-                          {"extent", s.extent},
-                          {"methods", methods},
-                          {"povray_isosurfaces", s.isosurfaces},
-                          {"seconds", seconds},
-                          {"mean_steps", s.mean_steps},
-                          {"verdict", s.verdict()},
-                          {"pairs", pairs}});
+        scenes.push_back(
+            {{"scene", s.scene},
+             {"width", s.width},
+             {"height", s.height},
+             {"extent", s.extent},
+             {"methods", methods},
+             {"povray_isosurfaces", s.isosurfaces},
+             {"seconds", seconds},
+             {"mean_steps", s.mean_steps},
+             {"verdict", s.verdict()},
+             {"skipped", s.skipped.empty() ? nlohmann::json() : nlohmann::json(s.skipped)},
+             {"pairs", pairs}});
     }
     md << "\n";
     for (const auto& s : run.scenes) {
         md << "### " << s.name << "\n\n";
+        if (!s.skipped.empty()) {
+            md << "Verdict: " << s.verdict() << ". Nothing was rendered.\n\n";
+            continue;
+        }
         for (const auto& p : s.pairs)
             for (const auto& f : p.failures) md << "- " << p.a << " / " << p.b << ": " << f << "\n";
         if (s.failed()) md << "\n";
@@ -292,6 +453,9 @@ void write_report(const Run& run, const std::string& dir) {
                                     {"parameters", run.parameters},
                                     {"thresholds", applied.to_json()},
                                     {"threshold_sources", run.sources()},
+                                    {"thresholds_not_applied", unapplied.empty()
+                                                                   ? nlohmann::json()
+                                                                   : nlohmann::json(unapplied)},
                                     {"verdict", verdict},
                                     {"scenes", scenes}};
     text_file::write_atomically(dir + "/summary.md", md.str());

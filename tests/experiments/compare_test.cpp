@@ -102,10 +102,10 @@ TEST_CASE("both hits on different surfaces are counted apart, out of the depth s
     validate::Thresholds t;
     t.max_id_percent = 4.0;
     t.max_mask_percent = 1.0;
-    REQUIRE(t.judges(c));
+    CHECK(t.judging(c) == std::vector<std::string>{"max_mask_percent", "max_id_percent"});
     const auto f = t.failures(c);
     REQUIRE(f.size() == 1);
-    CHECK(f[0] == "both hit, different surface 5% > 4%");
+    CHECK(f[0] == "different-surface hits 5 % > 4 %");
     t.max_id_percent = 5.0;
     CHECK(t.failures(c).empty());
 }
@@ -169,8 +169,50 @@ TEST_CASE("a tessellated renderer's depth bound counts the common hits it explai
     t.min_within_bound_percent = 99.0;
     const auto f = t.failures(c);
     REQUIRE(f.size() == 1);
-    CHECK(f[0].find("within the tessellation bound 95.96% < 99%") != std::string::npos);
+    CHECK(f[0] == "same-surface hits within the tessellation bound 95.96 % < 99 %");
     t.min_within_bound_percent = 95.0;
     CHECK(t.failures(c).empty());
     CHECK(t.failures(validate::compare(a, b, 2.0)).size() == 1); // exact: the dZ limit applies
+}
+
+TEST_CASE("with no common hits, depth and normal statistics are absent, not zero", "[validate]") {
+    // Everything behind the camera: both renderers miss every pixel.
+    image::AovImage a(4, 4, true), b(4, 4, true);
+    const auto c = validate::compare(a, b, 1.0);
+    CHECK(c.both == 0);
+    CHECK_FALSE(c.measured());
+    const auto j = c.to_json();
+    CHECK(j.at("dz").is_null());
+    CHECK(j.at("dz_relative").is_null());
+    CHECK(j.at("normal_deg").is_null());
+    CHECK(j.at("common_hits") == 0);
+
+    // Blender's pair with no same-surface hits: no in-bound share (not 100 %), still tessellated.
+    const std::vector<float> bound(b.pixels(), 0.01f);
+    const auto meshes = validate::compare(a, b, 1.0, bound, bound);
+    CHECK(meshes.tessellated);
+    CHECK_FALSE(meshes.within_bound_percent);
+    CHECK(meshes.to_json().at("within_bound_percent").is_null());
+    CHECK(meshes.to_json().at("bound_relative").is_null());
+
+    // The floors judge nothing there: no limit applies, none fails.
+    const auto t = validate::Thresholds::floors();
+    CHECK(t.judging(c).empty());
+    CHECK(t.failures(c).empty());
+    CHECK(validate::judge_pair("marcher", "embree", c, t).verdict() ==
+          "not judged (no common hits)");
+
+    // One renderer hits where the other does not: the mask limit fails it, and so judges it.
+    const auto hits = flat_hits(4, 4);
+    const auto one_sided = validate::compare(hits, b, 1.0);
+    CHECK(one_sided.both == 0);
+    const auto p = validate::judge_pair("marcher", "embree", one_sided, t);
+    CHECK(p.judged_by == std::vector<std::string>{"max_mask_percent"});
+    CHECK(p.verdict() == "fail");
+    REQUIRE(p.failures.size() == 1);
+    CHECK(p.failures[0] == "mask disagreement 100 % > 0.1 %");
+    validate::Thresholds loose;
+    loose.max_mask_percent = 100.0; // met, but over no common hit: not a pass
+    CHECK(validate::judge_pair("marcher", "embree", one_sided, loose).verdict() ==
+          "not judged (no common hits)");
 }

@@ -1,6 +1,6 @@
 // experiments/validate/references.h: how each reference renders a scene (the captions of the
-// contact sheet and the summary) and what it refuses, asked of the reference's own scene
-// translation.
+// contact sheet and the summary) and what it refuses, read from render::reference_support
+// (the references' own dry runs, which `marchlab check` reports too).
 #include "experiments/validate/references.h"
 
 #include "scenes/loader.h"
@@ -28,36 +28,45 @@ const char* const kBlendOnFloor = R"([
 
 TEST_CASE("validate captions POV-Ray's isosurfaces as such, and exact objects as exact",
           "[validate]") {
-    const auto blend = scene::parse_scene(test::scene_json(kBlendOnFloor), "blend.json");
-    CHECK(validate::povray_isosurfaces(blend) == "surfaces[1]");
-    CHECK(validate::method(blend, "povray") == "isosurface");
-    CHECK(validate::caption(blend, "povray") == "POV-Ray (isosurface)");
+    const validate::Support blend(
+        scene::parse_scene(test::scene_json(kBlendOnFloor), "blend.json")); // outlives its scene
+    CHECK(blend.povray_isosurfaces() == "surfaces[1]");
+    CHECK(blend.method("povray") == "isosurface");
+    CHECK(blend.caption("povray") == "POV-Ray (isosurface)");
 
-    const auto spheres = scene::load_scene(std::string(test::kSourceDir) + "/scenes/spheres.json");
-    CHECK(validate::povray_isosurfaces(spheres).empty());
-    CHECK(validate::caption(spheres, "povray") == "POV-Ray (exact)");
-    CHECK(validate::caption(spheres, "embree") == "Embree (exact)");
-    CHECK(validate::caption(spheres, "blender") == "Blender (meshes)");
+    const validate::Support spheres(
+        scene::load_scene(std::string(test::kSourceDir) + "/scenes/spheres.json"));
+    CHECK(spheres.povray_isosurfaces().empty());
+    CHECK(spheres.caption("povray") == "POV-Ray (exact)");
+    CHECK(spheres.caption("embree") == "Embree (exact)");
+    CHECK(spheres.caption("blender") == "Blender (meshes)");
 
-    const auto perturbed =
-        scene::load_scene(std::string(test::kSourceDir) + "/tests/data/perturbed.json");
-    CHECK(validate::caption(perturbed, "povray") == "POV-Ray (isosurface)");
+    const validate::Support perturbed(
+        scene::load_scene(std::string(test::kSourceDir) + "/tests/data/perturbed.json"));
+    CHECK(perturbed.caption("povray") == "POV-Ray (isosurface)");
 }
 
 TEST_CASE("validate asks each reference whether it takes a scene, naming the node it refuses",
           "[validate]") {
-    const auto blend = scene::parse_scene(test::scene_json(kBlendOnFloor), "blend.json");
-    const auto embree = validate::refusal(blend, "embree");
+    const auto blend_scene = scene::parse_scene(test::scene_json(kBlendOnFloor), "blend.json");
+    const validate::Support blend(blend_scene);
+    const auto embree = blend.refusal("embree");
     REQUIRE(embree);
     CHECK_THAT(*embree, Contains("surfaces[1]") && Contains("smooth_union"));
-    REQUIRE(validate::refusal(blend, "blender"));
-    CHECK_THAT(*validate::refusal(blend, "blender"), Contains("surfaces[1]"));
-    CHECK_FALSE(validate::refusal(blend, "povray"));
+    REQUIRE(blend.refusal("blender"));
+    CHECK_THAT(*blend.refusal("blender"), Contains("surfaces[1]"));
+    CHECK_FALSE(blend.refusal("povray"));
+    // The same answers as `marchlab check`'s, word for word: one set of dry runs.
+    const auto support = render::reference_support(blend_scene);
+    REQUIRE(support.size() == 3);
+    CHECK(*embree == support[0].refusal);
+    CHECK(*blend.refusal("blender") == support[2].refusal);
 
-    const auto spheres = scene::load_scene(std::string(test::kSourceDir) + "/scenes/spheres.json");
+    const validate::Support spheres(
+        scene::load_scene(std::string(test::kSourceDir) + "/scenes/spheres.json"));
     for (const auto& name : validate::reference_names()) {
         CAPTURE(name);
-        CHECK_FALSE(validate::refusal(spheres, name));
+        CHECK_FALSE(spheres.refusal(name));
     }
 
     // No reference has the Mandelbulb.
@@ -65,9 +74,10 @@ TEST_CASE("validate asks each reference whether it takes a scene, naming the nod
         scene::parse_scene(test::scene_json(R"([{"type": "mandelbulb", "material": "n",
                               "transform": {"translate": [0, 0, -3]}}])"),
                            "bulb.json");
+    const validate::Support bulb_support(bulb);
     for (const auto& name : validate::reference_names()) {
         CAPTURE(name);
-        REQUIRE(validate::refusal(bulb, name));
-        CHECK_THAT(*validate::refusal(bulb, name), Contains("surfaces[0]"));
+        REQUIRE(bulb_support.refusal(name));
+        CHECK_THAT(*bulb_support.refusal(name), Contains("surfaces[0]"));
     }
 }

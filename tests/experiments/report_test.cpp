@@ -30,16 +30,34 @@ validate::Comparison exact_pair(double dz_p99_relative) {
 }
 validate::Comparison meshes_pair() {
     validate::Comparison c = exact_pair(1.0); // its dZ is its meshes': never judged
+    c.tessellated = true;
     c.within_bound_percent = 100.0;
+    return c;
+}
+// Everything behind the camera: no renderer hits anything.
+validate::Comparison no_hits() {
+    validate::Comparison c;
+    c.pixels = 100;
     return c;
 }
 
 validate::PairResult judged(const validate::Thresholds& t, const validate::Comparison& c) {
-    validate::PairResult p;
-    p.a = "marcher", p.b = "embree", p.cmp = c;
-    p.judged = t.judges(c);
-    p.failures = t.failures(c);
-    return p;
+    return validate::judge_pair("marcher", c.tessellated ? "blender" : "embree", c, t);
+}
+
+// A run of one scene with these pairs, judged by `given` (and the floors with `floors`).
+validate::Run run_of(const validate::Thresholds& given, bool floors,
+                     const std::vector<validate::Comparison>& pairs) {
+    validate::Run run;
+    run.given = given, run.floors = floors;
+    run.renderers = {"marcher", "embree"};
+    validate::SceneResult s;
+    s.scene = "scenes/spheres.json", s.name = "spheres", s.width = 10, s.height = 10;
+    s.methods = {"precise preset", "exact"};
+    s.seconds = {0.1, 0.2};
+    for (const auto& c : pairs) s.pairs.push_back(judged(run.applied(), c));
+    run.scenes = {s};
+    return run;
 }
 
 } // namespace
@@ -47,7 +65,7 @@ validate::PairResult judged(const validate::Thresholds& t, const validate::Compa
 TEST_CASE("validate judges a pair only by the thresholds that apply to it", "[validate]") {
     validate::Thresholds none;
     CHECK_FALSE(none.any());
-    CHECK_FALSE(none.judges(exact_pair(0.5)));
+    CHECK(none.judging(exact_pair(0.5)).empty());
     CHECK(none.failures(exact_pair(0.5)).empty());
     CHECK(judged(none, exact_pair(0.5)).verdict() == "not judged");
 
@@ -77,8 +95,13 @@ TEST_CASE("validate's floors are the documented ones, and a given threshold repl
                                         {"max_id_percent", 0.1},
                                         {"max_dz_p99_relative", 1e-4},
                                         {"max_normal_p99_deg", 0.5}});
-    CHECK(f.text() == "mask disagreement <= 0.1 %, both hit, different surface <= 0.1 %, p99 "
-                      "|dZ| / extent <= 1e-4, p99 normal error <= 0.5°");
+    CHECK(f.text() == "mask disagreement <= 0.1 %, different-surface hits <= 0.1 %, p99 |dZ| / "
+                      "extent <= 1e-4, p99 normal error <= 0.5°");
+    // Limits at the end of their range read as words, not "<= 0 %".
+    validate::Thresholds ends;
+    ends.max_id_percent = 0.0, ends.min_within_bound_percent = 100.0, ends.max_dz_p99_relative = 0;
+    CHECK(ends.text() == "no different-surface hits, p99 |dZ| / extent <= 0, all same-surface "
+                         "hits within the tessellation bound");
 
     validate::Run run;
     run.given.max_dz_p99_relative = 1e-12;
@@ -98,10 +121,14 @@ TEST_CASE("validate's floors are the documented ones, and a given threshold repl
                                           {"max_dz_p99_relative", "given"},
                                           {"max_normal_p99_deg", "floors"},
                                           {"min_psnr_db", "given"}});
+    // The thresholds line lists the limits that judged a pair: here every one (an exact pair).
+    run.renderers = {"marcher", "embree"};
+    run.scenes = run_of(run.given, true, {exact_pair(1e-13)}).scenes;
     CHECK(run.thresholds_text() ==
-          "mask disagreement <= 0.1 % (floors), both hit, different surface <= 0.1 % (floors), "
-          "p99 |dZ| / extent <= 1e-12 (given), p99 normal error <= 0.5° (floors), PSNR >= 40 dB "
+          "mask disagreement <= 0.1 % (floors), different-surface hits <= 0.1 % (floors), p99 "
+          "|dZ| / extent <= 1e-12 (given), p99 normal error <= 0.5° (floors), PSNR >= 40 dB "
           "(given)");
+    CHECK(run.unapplied_text().empty());
     CHECK(validate::Run{}.thresholds_text() == "none");
 }
 
@@ -151,4 +178,97 @@ TEST_CASE("validate's summary says what was judged, by what, and how each refere
     j = nlohmann::json::parse(read_file(dir.file("summary.json")));
     CHECK(j.at("verdict") == "pass");
     CHECK(j.at("threshold_sources").at("max_normal_p99_deg") == "floors");
+}
+
+TEST_CASE("validate lists only the limits that judged a pair, and says why a given one did not",
+          "[validate]") {
+    // --references blender --floors: the depth and normal floors judge no Blender pair, so the
+    // verdict is not "by" them; nothing was given, so there is nothing to explain.
+    const validate::Thresholds none;
+    auto run = run_of(none, true, {meshes_pair()});
+    CHECK(run.verdict() == "pass");
+    CHECK(run.thresholds_text() ==
+          "mask disagreement <= 0.1 % (floors), different-surface hits <= 0.1 % (floors)");
+    CHECK(run.unapplied_text().empty());
+
+    // --references blender --max-dz-p99 1e-4: judges nothing, and says which option does.
+    validate::Thresholds dz;
+    dz.max_dz_p99_relative = 1e-4;
+    run = run_of(dz, false, {meshes_pair()});
+    CHECK(run.verdict() == "not judged");
+    CHECK(run.thresholds_text() == "none");
+    CHECK(run.unapplied_text() ==
+          "--max-dz-p99 does not apply to pairs with Blender (meshes); --min-within-bound does");
+    validate::Thresholds two = dz;
+    two.max_normal_p99_deg = 1.0;
+    CHECK(run_of(two, false, {meshes_pair()}).unapplied_text() ==
+          "--max-dz-p99 and --max-normal-p99 do not apply to pairs with Blender (meshes); "
+          "--min-within-bound does");
+
+    // --min-within-bound with Embree alone, and a depth limit over no common hits.
+    validate::Thresholds bound;
+    bound.min_within_bound_percent = 90.0;
+    CHECK(run_of(bound, false, {exact_pair(0)}).unapplied_text() ==
+          "--min-within-bound applies only to pairs with Blender (meshes), and none was rendered");
+    CHECK(run_of(dz, false, {no_hits()}).unapplied_text() ==
+          "--max-dz-p99 judged no pair: no pair it applies to has common hits on the same "
+          "surface");
+
+    // Mixed: the depth limit judged the exact pair, so it is listed and not explained.
+    run = run_of(dz, false, {exact_pair(1e-5), meshes_pair()});
+    CHECK(run.thresholds_text() == "p99 |dZ| / extent <= 1e-4 (given)");
+    CHECK(run.unapplied_text().empty());
+    CHECK(run.verdict() == "pass (1 of 2 pairs judged)");
+}
+
+TEST_CASE("validate judges no pair without common hits, and its summary says n/a", "[validate]") {
+    test::TempDir dir;
+    validate::Run run = run_of({}, true, {no_hits()});
+    const auto& p = run.scenes[0].pairs[0];
+    CHECK_FALSE(p.judged);
+    CHECK(p.verdict() == "not judged (no common hits)");
+    CHECK(run.verdict() == "not judged (no common hits)"); // never "pass" with nothing judged
+    CHECK(run.thresholds_text() == "none");
+
+    validate::write_report(run, dir.path().string());
+    const std::string md = read_file(dir.file("summary.md"));
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("| n/a | n/a | n/a | n/a |  | n/a | n/a | n/a |"));
+    CHECK_THAT(md, Contains("| not judged (no common hits) |"));
+    CHECK_THAT(md, Contains("- verdict: not judged (no common hits)\n"));
+    CHECK(md.find("| pass |") == std::string::npos);
+    const auto j = nlohmann::json::parse(read_file(dir.file("summary.json")));
+    const auto& pair = j.at("scenes").at(0).at("pairs").at(0);
+    CHECK(pair.at("dz").is_null());
+    CHECK(pair.at("normal_deg").is_null());
+    CHECK(pair.at("judged") == false);
+    CHECK(pair.at("verdict") == "not judged (no common hits)");
+    CHECK(j.at("verdict") == "not judged (no common hits)");
+}
+
+TEST_CASE("validate's summary records a skipped scene as not judged, with the reason",
+          "[validate]") {
+    test::TempDir dir;
+    validate::Run run = run_of({}, true, {exact_pair(1e-5)});
+    validate::SceneResult clouds;
+    clouds.scene = "scenes/clouds.json", clouds.name = "clouds";
+    clouds.skipped = "embree cannot render surfaces[0]: cloud material";
+    run.scenes.push_back(clouds);
+    CHECK(run.scenes[1].verdict() ==
+          "not judged: embree cannot render surfaces[0]: cloud material");
+    CHECK(run.verdict() == "pass (1 of 2 scenes not judged)");
+
+    validate::write_report(run, dir.path().string());
+    const std::string md = read_file(dir.file("summary.md"));
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("| clouds | | | | | | | | | | | | | | | | | | | not judged: embree "
+                            "cannot render surfaces[0]: cloud material |\n"));
+    CHECK_THAT(md, Contains("### clouds\n\nVerdict: not judged: embree cannot render"));
+    CHECK(md.find("clouds_sheet.png") == std::string::npos); // nothing rendered, no images
+    const auto j = nlohmann::json::parse(read_file(dir.file("summary.json")));
+    const auto& s = j.at("scenes").at(1);
+    CHECK(s.at("verdict") == "not judged: embree cannot render surfaces[0]: cloud material");
+    CHECK(s.at("skipped") == "embree cannot render surfaces[0]: cloud material");
+    CHECK(s.at("pairs").empty());
+    CHECK(j.at("scenes").at(0).at("skipped").is_null());
 }

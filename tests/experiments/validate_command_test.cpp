@@ -28,6 +28,7 @@ using Catch::Matchers::StartsWith;
 const std::string kBin = test::kMarchlabBinary;
 const std::string kScene = std::string(test::kSourceDir) + "/scenes/spheres.json";
 const std::string kSmooth = std::string(test::kSourceDir) + "/scenes/smooth.json";
+const std::string kClouds = std::string(test::kSourceDir) + "/scenes/clouds.json";
 const std::string kTable = std::string(test::kSourceDir) + "/tests/experiments/table_on_floor.json";
 
 std::string read_file(const std::string& path) {
@@ -54,14 +55,14 @@ TEST_CASE("validate exits nonzero when a threshold fails, and names it", "[cli][
     // The error line itself names the pair and the threshold that failed.
     CHECK_THAT(r.output,
                Contains("marchlab: error: validation failed for spheres (marcher / embree: p99 "
-                        "|dZ|/extent ") &&
+                        "|dZ| / extent ") &&
                    Contains(" > 1e-12) (details in " + out + "/summary.md)"));
     CHECK_THAT(r.output, Contains("marcher / embree") && Contains(": FAIL"));
 
     // The report says which threshold failed and by how much; only that one (no other was set).
     const std::string md = read_file(out + "/summary.md");
     CAPTURE(md);
-    CHECK_THAT(md, Contains("marcher / embree: p99 |dZ|/extent ") && Contains(" > 1e-12"));
+    CHECK_THAT(md, Contains("marcher / embree: p99 |dZ| / extent ") && Contains(" > 1e-12"));
     CHECK_THAT(md, Contains("**fail**"));
     CHECK_THAT(md, Contains("- thresholds: p99 |dZ| / extent <= 1e-12 (given)\n"));
     const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
@@ -71,7 +72,7 @@ TEST_CASE("validate exits nonzero when a threshold fails, and names it", "[cli][
     const auto& pair = j.at("scenes").at(0).at("pairs").at(0);
     REQUIRE(pair.at("failures").size() == 1);
     const std::string why = pair.at("failures").at(0).get<std::string>();
-    CHECK_THAT(why, StartsWith("p99 |dZ|/extent ") && Contains(" > 1e-12"));
+    CHECK_THAT(why, StartsWith("p99 |dZ| / extent ") && Contains(" > 1e-12"));
     // The measured p99 it quotes exceeds the threshold, as it must to fail.
     CHECK(pair.at("dz_relative").at("p99").get<double>() > 1e-12);
 
@@ -144,7 +145,7 @@ TEST_CASE("validate --floors judges by the floors, and a given threshold replace
     const auto strict = validate(dir.file("strict"), "--floors --max-dz-p99 1e-12");
     CAPTURE(strict.output);
     CHECK(strict.status == 1);
-    CHECK_THAT(strict.output, Contains("p99 |dZ|/extent ") && Contains(" > 1e-12)"));
+    CHECK_THAT(strict.output, Contains("p99 |dZ| / extent ") && Contains(" > 1e-12)"));
     j = nlohmann::json::parse(read_file(dir.file("strict") + "/summary.json"));
     CHECK(j.at("thresholds").at("max_dz_p99_relative") == 1e-12);
     CHECK(j.at("threshold_sources").at("max_dz_p99_relative") == "given");
@@ -172,7 +173,9 @@ TEST_CASE("validate names the node a reference refuses and the reference that ca
         // smooth.json's surfaces[0] has k = 0 (a hard union); surfaces[1] is the first blend.
         CHECK_THAT(r.output, Contains("marchlab: error: validate: " + kSmooth +
                                       ": embree cannot render surfaces[1]: smooth_union") &&
-                                 Contains("; --references povray can judge it (isosurface)\n"));
+                                 Contains("; --references povray can judge it (isosurface); "
+                                          "--skip-unsupported records such a scene as not judged "
+                                          "and goes on\n"));
         CHECK(r.output.find("marcher / embree") == std::string::npos); // nothing compared
     }
     CHECK_FALSE(std::filesystem::exists(dir.file("new")));
@@ -205,8 +208,8 @@ TEST_CASE("validate counts a table top skipped for the floor as hits on differen
                                          dir.file("paper"));
     CAPTURE(paper.output);
     CHECK(paper.status == 1);
-    CHECK_THAT(paper.output, Contains("table_on_floor (marcher / embree: both hit, different "
-                                      "surface "));
+    CHECK_THAT(paper.output, Contains("table_on_floor (marcher / embree: different-surface "
+                                      "hits "));
     const auto j = nlohmann::json::parse(read_file(dir.file("paper") + "/summary.json"));
     const auto& p = j.at("scenes").at(0).at("pairs").at(0);
     CAPTURE(p.dump());
@@ -224,4 +227,90 @@ TEST_CASE("validate counts a table top skipped for the floor as hits on differen
     CHECK(precise.status == 0);
     const auto k = nlohmann::json::parse(read_file(dir.file("precise") + "/summary.json"));
     CHECK(k.at("scenes").at(0).at("pairs").at(0).at("different_surface") == 0);
+}
+
+TEST_CASE("validate judges no pair without common hits: n/a, not judged, never pass",
+          "[cli][validate]") {
+    // spheres.json looking the other way: every sphere is behind the camera, no pixel hits.
+    test::TempDir dir;
+    std::string text = read_file(kScene);
+    const std::string ahead = "\"lookat\": [0, 0, -1]";
+    REQUIRE(text.find(ahead) != std::string::npos);
+    text.replace(text.find(ahead), ahead.size(), "\"lookat\": [0, 0, 1]");
+    std::ofstream(dir.file("behind.json")) << text;
+    const std::string out = dir.file("behind");
+    const auto r = test::run_command(kBin + " validate " + dir.file("behind.json") +
+                                     " --width 16 --height 16 --floors --out " + out);
+    CAPTURE(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Contains("|dZ| p99 n/a, normal p99 n/a") &&
+                             Contains(": not judged (no common hits)\n"));
+    CHECK(r.output.find("pass") == std::string::npos);
+    const std::string md = read_file(out + "/summary.md");
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("| n/a | n/a | n/a | n/a |"));
+    CHECK_THAT(md, Contains("- verdict: not judged (no common hits)\n"));
+    CHECK(md.find("| pass |") == std::string::npos);
+    const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
+    CHECK(j.at("verdict") == "not judged (no common hits)");
+    const auto& pair = j.at("scenes").at(0).at("pairs").at(0);
+    CHECK(pair.at("common_hits") == 0);
+    CHECK(pair.at("dz").is_null());
+    CHECK(pair.at("normal_deg").is_null());
+    CHECK(pair.at("judged") == false);
+    // The threads used, not the request (0: all hardware threads).
+    CHECK(j.at("parameters").at("threads").get<int>() >= 1);
+}
+
+TEST_CASE("validate refuses an --out it cannot make before rendering, and makes nothing",
+          "[cli][validate]") {
+    test::TempDir dir;
+    std::ofstream(dir.file("a_file")) << "mine\n";
+    for (const std::string& out : {std::string("/proc/marchlab-validate-test"), dir.file("a_file"),
+                                   dir.file("a_file/below")}) {
+        CAPTURE(out);
+        const auto r = validate(out, "--floors");
+        CAPTURE(r.output);
+        CHECK(r.status == 1);
+        CHECK_THAT(r.output, Contains("marchlab: error: validate: --out " + out +
+                                      ": cannot create the output directory: "));
+        CHECK(r.output.find("marcher / embree") == std::string::npos); // nothing rendered
+    }
+    CHECK_FALSE(std::filesystem::exists("/proc/marchlab-validate-test"));
+    CHECK(read_file(dir.file("a_file")) == "mine\n");
+    size_t entries = 0; // no probe or half-made folder left beside it
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path()))
+        ++entries;
+    CHECK(entries == 1);
+}
+
+TEST_CASE("validate --skip-unsupported records a refused scene as not judged and goes on",
+          "[cli][validate]") {
+    test::TempDir dir;
+    const std::string out = dir.file("all");
+    const auto r = test::run_command(kBin + " validate " + kClouds + " " + kScene +
+                                     " --width 16 --floors --skip-unsupported --out " + out);
+    CAPTURE(r.output);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Contains(kClouds + ": not judged: embree cannot render surfaces[") &&
+                             Contains("spheres.json: 16x16, marcher / embree: ") &&
+                             Contains("validate: pass (1 of 2 scenes not judged), by "));
+    const std::string md = read_file(out + "/summary.md");
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("| clouds |") && Contains("| not judged: embree cannot render "));
+    const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
+    const auto& clouds = j.at("scenes").at(0);
+    CHECK_THAT(clouds.at("verdict").get<std::string>(), StartsWith("not judged: embree cannot"));
+    CHECK(clouds.at("pairs").empty());
+    CHECK(j.at("scenes").at(1).at("verdict") == "pass");
+    CHECK(std::filesystem::exists(out + "/spheres_sheet.png"));
+    CHECK_FALSE(std::filesystem::exists(out + "/clouds_sheet.png"));
+
+    // Without the flag: refused before anything is rendered, and the error names the flag.
+    const auto refused = test::run_command(kBin + " validate " + kClouds + " " + kScene +
+                                           " --width 16 --out " + dir.file("none"));
+    CAPTURE(refused.output);
+    CHECK(refused.status == 1);
+    CHECK_THAT(refused.output, Contains("--skip-unsupported"));
+    CHECK_FALSE(std::filesystem::exists(dir.file("none")));
 }

@@ -413,3 +413,27 @@ TEST_CASE("a scene past the marcher's capacities has no warnings, and a check th
     CHECK_THROWS_WITH(render::check_scene(s, s.image),
                       Catch::Contains("more than 512 program instructions"));
 }
+
+TEST_CASE("reference_support is check's dry runs, for validate to ask", "[check]") {
+    const auto blend = scene::parse_scene(
+        test::scene_json(R"([{"type": "smooth_union", "k": 0.3, "material": "n", "children": [
+            {"type": "sphere", "radius": 0.5, "transform": {"translate": [-0.3, 0, -3]}},
+            {"type": "sphere", "radius": 0.5, "transform": {"translate": [0.3, 0, -3]}}]},
+            {"type": "sphere", "radius": 0.5, "material": "n", "transform": {"translate": [0, 1, -3]}}])"),
+        "blend.json");
+    const auto support = render::reference_support(blend);
+    const auto report = render::check_scene(blend, blend.image);
+    REQUIRE(support.size() == 3);
+    REQUIRE(report.references.size() == 3);
+    for (size_t i = 0; i < 3; ++i) {
+        CAPTURE(i);
+        CHECK(support[i].backend == report.references[i].backend);
+        CHECK(support[i].renders == report.references[i].renders);
+        CHECK(support[i].refusal == report.references[i].refusal);
+        CHECK(support[i].isosurfaces == report.references[i].isosurfaces);
+    }
+    CHECK_FALSE(support[0].renders); // Embree: no analytic smooth blend
+    CHECK(support[0].refusal == "surfaces[0]: smooth_union with k > 0 has no analytic form");
+    CHECK(support[1].renders); // POV-Ray: as an isosurface, the sphere exactly
+    CHECK(support[1].isosurfaces == std::vector<int>{0});
+}
