@@ -290,6 +290,18 @@ void write_image(const AovImage& img, const std::string& path, const Metadata& m
     request.format = exr ? "openexr" : "png";
     request.pixels = &pixels;
     request.attributes = meta;
+    if (exr && options.exr_placement) {
+        const Placement& p = *options.exr_placement;
+        if (p.x < 0 || p.y < 0 || p.x + img.width > p.full_width ||
+            p.y + img.height > p.full_height)
+            throw ImageError(path + ": a " + std::to_string(img.width) + "x" +
+                             std::to_string(img.height) + " image at (" + std::to_string(p.x) +
+                             ", " + std::to_string(p.y) + ") does not fit in a " +
+                             std::to_string(p.full_width) + "x" + std::to_string(p.full_height) +
+                             " frame");
+        request.x = p.x, request.y = p.y;
+        request.full_width = p.full_width, request.full_height = p.full_height;
+    }
     const io_module::Table& io = module(path);
 
     request.path = path + ".tmp-" + std::to_string(::getpid());

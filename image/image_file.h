@@ -35,6 +35,7 @@
 
 #include "image/aov_image.h"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -82,10 +83,19 @@ ExrChannels parse_exr_channels(const std::string& list);
 // The groups as parse_exr_channels reads them, in file order: "RGB,Z,N,mask,steps,id".
 std::string to_string(const ExrChannels& channels);
 
+// Where an image lies in a larger one (a crop of a render): its top-left pixel there and the
+// larger image's size. An EXR records it as its data window inside the display window, so
+// that a compositor places the crop where it was rendered.
+struct Placement {
+    int x = 0, y = 0;
+    int full_width = 0, full_height = 0;
+};
+
 struct WriteOptions {
     ExrChannels exr_channels; // EXR only (a PNG is always the colour)
     bool exr_half = false;    // EXR only: R, G, B and N.* as 16-bit half (Z, mask, steps, id
                               // stay float); a colour beyond half's range is refused
+    std::optional<Placement> exr_placement; // EXR only; none: the image is the whole frame
 };
 
 // Writes `img` to `path` atomically, all channels as float (an EXR needs the AOVs). Throws

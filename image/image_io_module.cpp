@@ -27,6 +27,11 @@ bool write(const WriteRequest& r, std::string& error) try {
                 spec.channelformats.push_back(h ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
         }
         spec.attribute("compression", "zip");
+        if (r.full_width > 0 && r.full_height > 0) {
+            spec.x = r.x, spec.y = r.y;
+            spec.full_x = 0, spec.full_y = 0;
+            spec.full_width = r.full_width, spec.full_height = r.full_height;
+        }
     }
     for (const auto& [key, value] : r.attributes) spec.attribute(key, value);
 

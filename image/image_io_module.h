@@ -20,7 +20,7 @@
 namespace image::io_module {
 
 // Raised whenever the table or the types it passes change.
-constexpr int kAbiVersion = 2;
+constexpr int kAbiVersion = 3;
 
 constexpr const char* kEntryPoint = "marchlab_image_io_table";
 
@@ -36,6 +36,9 @@ struct WriteRequest {
     std::string format; // "png" (8-bit, 3 channels) or "openexr"
     const Pixels* pixels = nullptr;
     std::vector<bool> half; // EXR: per channel, 16-bit half instead of 32-bit float
+    // EXR: the data window's origin inside a display window of full_width x full_height
+    // (0: the display window is the data window).
+    int x = 0, y = 0, full_width = 0, full_height = 0;
     std::vector<std::pair<std::string, std::string>> attributes;
 };
 

@@ -156,6 +156,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     std::sscanf(a.block.c_str(), "%dx%d", &req.block_x, &req.block_y); // cli::block_size checked it
     req.aovs = want_aovs;
     req.crop = crop;
+    if (crop) write.exr_placement = image::Placement{crop->x, crop->y, image.width, image.height};
     // The warnings `marchlab check` gives (a camera inside a solid, a vfov in radians...),
     // before the time is spent; printed under -q too.
     print_scene_warnings(render::scene_warnings(desc, image, render::check_options(req)));

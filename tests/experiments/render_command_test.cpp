@@ -161,6 +161,13 @@ TEST_CASE("a crop writes the region alone, and stats-json the summary", "[cli]")
             REQUIRE(crop.z[c] == whole.z[w]);
             REQUIRE(crop.rgb[3 * c] == whole.rgb[3 * w]);
         }
+    // The EXR places the crop where it was rendered: data window in the display window.
+    auto in = OIIO::ImageInput::open(dir.file("crop.exr"));
+    REQUIRE(in);
+    CHECK(in->spec().x == 8);
+    CHECK(in->spec().y == 4);
+    CHECK(in->spec().full_width == 40);
+    CHECK(in->spec().full_height == 30);
     std::ifstream js(dir.file("stats.json"));
     const auto stats = nlohmann::json::parse(js);
     CHECK(stats["rays"] == 16 * 10);
