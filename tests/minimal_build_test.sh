@@ -25,7 +25,9 @@ grep -q 'CUDA backend: off (no working nvcc found' "$log" ||
     { echo "configure did not say why CUDA is off:"; cat "$log"; exit 1; }
 cmake --build "$build" --target marchlab >>"$log" 2>&1 || { tail -30 "$log"; exit 1; }
 # Only speedup is there: the other subcommands are not built.
-"$build/marchlab" --help | grep -q '^  speedup ' || { echo "no speedup subcommand"; exit 1; }
+# grep reads all of it: with -q it would stop at the match, and pipefail would fail on the
+# help's SIGPIPE.
+"$build/marchlab" --help | grep '^  speedup ' >/dev/null || { echo "no speedup subcommand"; exit 1; }
 if "$build/marchlab" render "$src/scenes/spheres.json" -o "$build/x.png" >/dev/null 2>&1; then
     echo "the minimal build has a render subcommand"
     exit 1

@@ -29,7 +29,7 @@ for f in bin/marchlab share/marchlab/scenes/spheres.json share/marchlab/scenes/R
 done
 [[ -x "$prefix/bin/marchlab" ]] || fail "bin/marchlab is not executable"
 # The program itself links no OpenImageIO: it loads lib/marchlab's module when it needs one.
-if ldd "$prefix/bin/marchlab" | grep -qi openimageio; then
+if ldd "$prefix/bin/marchlab" | grep -i openimageio >/dev/null; then
     fail "bin/marchlab links OpenImageIO (it should load lib/marchlab/marchlab_image_io.so)"
 fi
 # The scenes folder holds the scene files and their README, not the loader's sources.
