@@ -178,7 +178,7 @@ TEST_CASE("check --json gives the report as data", "[cli]") {
     CHECK(j[0]["surfaces"][1]["distance"] == "bound");
     CHECK(j[0]["warnings"].empty());
     // boxes.json stands on a ground plane: unbounded.
-    CHECK(j[1]["unbounded"] == nlohmann::json({0}));
+    CHECK(j[1]["unbounded"] == nlohmann::json::array({0})); // json({0}) is null under clang
     CHECK(j[1]["references"]["embree"]["renders"] == true);
 }
 
