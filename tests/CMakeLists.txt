@@ -168,7 +168,6 @@ target_link_libraries(experiments_tests PRIVATE marchlab_render marchlab_validat
 if(NOT MARCHLAB_SANITIZE)
   set(costs ${CMAKE_CURRENT_BINARY_DIR}/case_costs.cmake)
   file(WRITE ${costs} "set_tests_properties(\n"
-       "  [==[cli: every bad scene is refused with one error line and no output]==]\n"
        "  [==[blender depth, normal, mask, id and colour agree with Embree within the "
        "tessellation bound on the canonical scenes]==]\n"
        "  PROPERTIES COST 30)\n")

@@ -113,7 +113,6 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     for (const auto& out : a.outputs) {
         try {
             image::check_writable(out);
-            image::load_image_io(out);
             const bool exr = image::file_kind(out) == image::FileKind::Exr;
             any_exr |= exr;
             want_aovs |= exr && write.exr_channels.any_aov();
@@ -160,6 +159,13 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     // The warnings `marchlab check` gives (a camera inside a solid, a vfov in radians...),
     // before the time is spent; printed under -q too.
     print_scene_warnings(render::scene_warnings(desc, image, render::check_options(req)));
+    try {
+        // The image module (OpenImageIO) before the render, not after it: a missing one
+        // fails now. Not earlier: a bad scene file is refused without loading it.
+        image::load_image_io(a.outputs.front());
+    } catch (const image::ImageError& e) {
+        throw CommandError(e.what());
+    }
     req.pixels_done = &done;
     req.cancel = &g_cancel;
     std::signal(SIGINT, on_signal);
