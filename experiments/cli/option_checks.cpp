@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace cli {
 namespace {
@@ -30,13 +31,18 @@ std::string join(const std::vector<std::string>& items) {
     return s;
 }
 
-// The whole of `s` as a finite number, or false.
+// The whole of `s` as a number that a float holds: finite, within float's range, and not
+// below its smallest normal unless zero (the march parameters are floats: 1e-50 would become
+// an eps of 0, 1e39 an infinite t_max).
 bool parse_number(const std::string& s, double& v) {
     if (s.empty()) return false;
     char* end = nullptr;
     errno = 0;
     v = std::strtod(s.c_str(), &end);
-    return *end == '\0' && errno == 0 && std::isfinite(v);
+    const double a = std::abs(v);
+    return *end == '\0' && errno == 0 && std::isfinite(v) &&
+           a <= double(std::numeric_limits<float>::max()) &&
+           (a == 0.0 || a >= double(std::numeric_limits<float>::min()));
 }
 
 std::string check_member(const std::string& value, const std::vector<std::string>& allowed) {
@@ -82,7 +88,8 @@ CLI::Validator positive_number() {
     return CLI::Validator(
         [](std::string& s) -> std::string {
             double v = 0;
-            if (!parse_number(s, v) || !(v > 0)) return "expected a number > 0, got '" + s + "'";
+            if (!parse_number(s, v) || !(v > 0))
+                return "expected a number > 0 (from 1.2e-38 to 3.4e+38), got '" + s + "'";
             s = exact(v);
             return {};
         },
@@ -93,7 +100,8 @@ CLI::Validator non_negative_number() {
     return CLI::Validator(
         [](std::string& s) -> std::string {
             double v = 0;
-            if (!parse_number(s, v) || v < 0) return "expected a number >= 0, got '" + s + "'";
+            if (!parse_number(s, v) || v < 0)
+                return "expected a number >= 0 (0, or from 1.2e-38 to 3.4e+38), got '" + s + "'";
             s = exact(v);
             return {};
         },

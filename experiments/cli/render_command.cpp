@@ -63,16 +63,27 @@ void check_text_writable(const std::string& path, const char* option) {
 }
 
 // Where an output is written before every output is in place: beside it, hidden, with its
-// extension (which says the file kind).
-std::string staging_path(const std::string& path) {
+// extension (which says the file kind), numbered by `index` so that no two outputs share one.
+// Throws CommandError when that name is taken by a file or by one of `outputs`.
+std::string staging_path(const std::string& path, size_t index,
+                         const std::vector<std::string>& outputs) {
     const std::filesystem::path p(path);
-    return (p.parent_path() / ("." + p.stem().string() + ".marchlab-" + std::to_string(::getpid()) +
-                               p.extension().string()))
-        .string();
+    const std::string staged =
+        (p.parent_path() / ("." + p.stem().string() + ".marchlab-" + std::to_string(::getpid()) +
+                            "-" + std::to_string(index) + p.extension().string()))
+            .string();
+    std::error_code ec;
+    bool taken = std::filesystem::exists(std::filesystem::symlink_status(staged, ec));
+    for (const auto& o : outputs)
+        taken |= std::filesystem::weakly_canonical(o, ec) ==
+                 std::filesystem::weakly_canonical(staged, ec);
+    if (taken) throw CommandError(path + ": its staging name " + staged + " is taken");
+    return staged;
 }
 
-// Moves every staged file into place, or, when `ok` is false or a move fails, removes the
-// staged ones: the outputs appear all together or not at all.
+// Moves every staged file into place. The outputs appear together: a failure before this
+// leaves none of them; a move that fails here (rare: the same folder) removes the staged
+// files still waiting, and the error says which output it was.
 void commit_outputs(const std::vector<std::pair<std::string, std::string>>& staged) {
     std::error_code ec;
     for (const auto& [tmp, final_path] : staged) {
@@ -83,6 +94,13 @@ void commit_outputs(const std::vector<std::pair<std::string, std::string>>& stag
             throw CommandError(final_path + ": cannot move into place (" + why + ")");
         }
     }
+}
+
+// Every file this render writes: the images and the stats.
+std::vector<std::string> outputs_of(const RenderArgs& a) {
+    std::vector<std::string> all = a.outputs;
+    if (!a.stats_json.empty()) all.push_back(a.stats_json);
+    return all;
 }
 
 void discard_outputs(const std::vector<std::pair<std::string, std::string>>& staged) {
@@ -180,8 +198,8 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     } catch (const render::Unsupported& e) {
         throw CommandError(e.what());
     }
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    // The handlers stay until every output is in place: an interrupt while writing discards
+    // the staged files rather than leaving them.
     if (result.cancelled || g_cancel.load())
         throw CommandError("interrupted: no output written", 130);
 
@@ -212,7 +230,12 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     std::vector<std::pair<std::string, std::string>> staged;
     for (const auto& out : a.outputs) {
         try {
-            staged.emplace_back(staging_path(out), out);
+            staged.emplace_back(staging_path(out, staged.size(), outputs_of(a)), out);
+        } catch (const CommandError&) {
+            discard_outputs(staged);
+            throw;
+        }
+        try {
             image::write_image(result.image, staged.back().first, meta, write);
         } catch (const image::ImageError& e) {
             discard_outputs(staged);
@@ -242,14 +265,21 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         if (result.used == render::Backend::Cuda) stats["kernel_ms"] = result.kernel_ms;
         if (!result.note.empty()) stats["note"] = result.note;
         try {
-            staged.emplace_back(staging_path(a.stats_json), a.stats_json);
+            staged.emplace_back(staging_path(a.stats_json, staged.size(), outputs_of(a)),
+                                a.stats_json);
             text_file::write_atomically(staged.back().first, stats.dump(2) + "\n");
         } catch (const std::runtime_error& e) {
             discard_outputs(staged);
-            throw CommandError("--stats-json " + a.stats_json + ": cannot write it");
+            throw CommandError("--stats-json " + a.stats_json + ": " + e.what());
         }
     }
+    if (g_cancel.load()) {
+        discard_outputs(staged);
+        throw CommandError("interrupted: no output written", 130);
+    }
     commit_outputs(staged);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     if (a.quiet) return;
     std::printf("%s: %dx%d%s, %d spp, %.3f s", a.scene.c_str(), image.width, image.height,
                 crop_note(crop).c_str(), image.spp, result.seconds);

@@ -48,7 +48,11 @@ TEST_CASE("option checks accept their range and name it when they refuse", "[cli
     CHECK_FALSE(verdict(cli::int_range(1, 65536), "").empty());
     CHECK_FALSE(verdict(cli::int_range(0, 10), "99999999999999999999").empty()); // overflow
     CHECK(verdict(cli::positive_number(), "1e-5").empty());
-    CHECK(verdict(cli::positive_number(), "-1") == "expected a number > 0, got '-1'");
+    CHECK(verdict(cli::positive_number(), "-1") ==
+          "expected a number > 0 (from 1.2e-38 to 3.4e+38), got '-1'");
+    CHECK_FALSE(verdict(cli::positive_number(), "1e-50").empty()); // a float eps of 0
+    CHECK_FALSE(verdict(cli::positive_number(), "1e39").empty());  // a float t_max of inf
+    CHECK(verdict(cli::non_negative_number(), "0").empty());
     CHECK_FALSE(verdict(cli::positive_number(), "0").empty());
     CHECK_FALSE(verdict(cli::positive_number(), "nan").empty());
     CHECK_FALSE(verdict(cli::positive_number(), "inf").empty());

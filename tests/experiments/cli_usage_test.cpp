@@ -30,7 +30,8 @@ TEST_CASE("command-line errors are one line naming the option, the value and the
         {"render " + kScene + out + " --spp 100000",
          "marchlab: error: render: --spp: expected an integer from 1 to 65536, got '100000'\n"},
         {"render " + kScene + out + " --eps -1",
-         "marchlab: error: render: --eps: expected a number > 0, got '-1'\n"},
+         "marchlab: error: render: --eps: expected a number > 0 (from 1.2e-38 to 3.4e+38), got "
+         "'-1'\n"},
         {"render " + kScene + out + " --backend cdua",
          "marchlab: error: render: --backend: expected one of cpu, cuda, auto, embree, povray, "
          "blender, got 'cdua' (did you mean cuda?)\n"},

@@ -188,3 +188,15 @@ TEST_CASE("a crop writes the region alone, and stats-json the summary", "[cli]")
         CHECK_FALSE(std::filesystem::exists(dir.file("bad.json")));
     }
 }
+
+TEST_CASE("an output named as another's staging file is refused, and nothing is written", "[cli]") {
+    test::TempDir dir;
+    // exec: $$ is then marchlab's own process id, which the staging names carry.
+    const std::string a = dir.file("a.png"), staged = dir.file(".a.marchlab-$$-0.png");
+    const auto r = test::run_command("sh -c 'exec " + kBin + " render " + kScene +
+                                     " --width 8 --height 8 -q -o " + a + " -o " + staged + "'");
+    CAPTURE(r.output);
+    CHECK(r.status == 1);
+    CHECK(r.output.find("its staging name") != std::string::npos);
+    CHECK(std::filesystem::is_empty(dir.path()));
+}
