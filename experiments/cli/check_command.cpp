@@ -2,6 +2,7 @@
 
 #include "experiments/cli/common_options.h"
 #include "experiments/cli/march_options.h"
+#include "experiments/common/format.h"
 #include "scenes/loader.h"
 
 #include <nlohmann/json.hpp>
@@ -35,16 +36,10 @@ std::string ball(const marcher::Ball& b) {
     return "ball " + vec(b.c) + " r " + num(b.r);
 }
 
-std::string joined(const std::vector<std::string>& items, const char* sep = ", ") {
-    std::string s;
-    for (size_t i = 0; i < items.size(); ++i) s += (i ? sep : "") + items[i];
-    return s;
-}
-
 std::string surface_list(const std::vector<int>& indices) {
     std::vector<std::string> names;
     for (int i : indices) names.push_back("surfaces[" + std::to_string(i) + "]");
-    return joined(names);
+    return text_file::join(names);
 }
 
 // The class, and why, without the path of the node it is printed under.
@@ -76,8 +71,9 @@ void print_report(const render::SceneReport& r, const scene::Scene& s) {
     for (const auto& sf : r.surfaces) {
         std::string line = sf.path + ": " + sf.type;
         if (sf.k) line += " (k = " + num(*sf.k) + ")";
-        line += sf.materials.size() == 1 ? ", material \"" + sf.materials.front() + "\""
-                                         : ", materials \"" + joined(sf.materials, "\", \"") + "\"";
+        line += sf.materials.size() == 1
+                    ? ", material \"" + sf.materials.front() + "\""
+                    : ", materials \"" + text_file::join(sf.materials, "\", \"") + "\"";
         const bool lone_leaf = sf.leaves.size() == 1 && sf.leaves.front().path == sf.path;
         if (!lone_leaf) line += ", " + count(int(sf.leaves.size()), "leaf", "leaves");
         line += ", " + distance_text(sf.distance, sf.why, sf.path);

@@ -1,6 +1,7 @@
 #include "experiments/cli/option_checks.h"
 
 #include "experiments/cli/did_you_mean.h"
+#include "experiments/common/format.h"
 
 #include <cerrno>
 #include <cmath>
@@ -25,12 +26,6 @@ std::string exact(double v) {
     return buf;
 }
 
-std::string join(const std::vector<std::string>& items) {
-    std::string s;
-    for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
-    return s;
-}
-
 // The whole of `s` as a number that a float holds: finite, within float's range, and not
 // below its smallest normal unless zero (the march parameters are floats: 1e-50 would become
 // an eps of 0, 1e39 an infinite t_max).
@@ -48,7 +43,7 @@ bool parse_number(const std::string& s, double& v) {
 std::string check_member(const std::string& value, const std::vector<std::string>& allowed) {
     for (const auto& a : allowed)
         if (value == a) return {};
-    std::string msg = "expected one of " + join(allowed) + ", got '" + value + "'";
+    std::string msg = "expected one of " + text_file::join(allowed) + ", got '" + value + "'";
     const std::string near = closest_match(value, allowed);
     if (!near.empty()) msg += " (did you mean " + near + "?)";
     return msg;
@@ -109,13 +104,13 @@ CLI::Validator non_negative_number() {
 }
 
 CLI::Validator one_of(std::vector<std::string> allowed) {
-    const std::string desc = "one of: " + join(allowed);
+    const std::string desc = "one of: " + text_file::join(allowed);
     return CLI::Validator(
         [allowed](std::string& s) -> std::string { return check_member(s, allowed); }, desc);
 }
 
 CLI::Validator list_of(std::vector<std::string> allowed) {
-    const std::string desc = "comma-separated, each one of: " + join(allowed);
+    const std::string desc = "comma-separated, each one of: " + text_file::join(allowed);
     return CLI::Validator(
         [allowed](std::string& s) -> std::string {
             size_t start = 0;

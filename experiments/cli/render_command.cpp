@@ -111,8 +111,7 @@ void discard_outputs(const std::vector<std::pair<std::string, std::string>>& sta
 void run_render(const RenderArgs& a, const Invocation& inv) {
     if (!a.stats_json.empty()) check_text_writable(a.stats_json, "--stats-json");
     {
-        std::vector<std::string> paths = a.outputs;
-        if (!a.stats_json.empty()) paths.push_back(a.stats_json);
+        const std::vector<std::string> paths = outputs_of(a);
         for (size_t i = 0; i < paths.size(); ++i)
             for (size_t j = 0; j < i; ++j)
                 if (std::filesystem::weakly_canonical(paths[i]) ==
@@ -228,9 +227,10 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     // Every output is written beside its place first, then all are moved in together: a
     // failure in any leaves none of them, and no earlier file overwritten.
     std::vector<std::pair<std::string, std::string>> staged;
+    const std::vector<std::string> all_outputs = outputs_of(a);
     for (const auto& out : a.outputs) {
         try {
-            staged.emplace_back(staging_path(out, staged.size(), outputs_of(a)), out);
+            staged.emplace_back(staging_path(out, staged.size(), all_outputs), out);
         } catch (const CommandError&) {
             discard_outputs(staged);
             throw;
@@ -265,7 +265,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         if (result.used == render::Backend::Cuda) stats["kernel_ms"] = result.kernel_ms;
         if (!result.note.empty()) stats["note"] = result.note;
         try {
-            staged.emplace_back(staging_path(a.stats_json, staged.size(), outputs_of(a)),
+            staged.emplace_back(staging_path(a.stats_json, staged.size(), all_outputs),
                                 a.stats_json);
             text_file::write_atomically(staged.back().first, stats.dump(2) + "\n");
         } catch (const std::runtime_error& e) {

@@ -1,6 +1,7 @@
 #include "experiments/cli/usage_error.h"
 
 #include "experiments/cli/did_you_mean.h"
+#include "experiments/common/format.h"
 
 #include <cctype>
 #include <cstdio>
@@ -34,12 +35,6 @@ std::vector<std::string> subcommand_names(const CLI::App& app) {
     return names;
 }
 
-std::string joined(const std::vector<std::string>& items) {
-    std::string s;
-    for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
-    return s;
-}
-
 std::string upper(std::string s) {
     for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
     return s;
@@ -59,7 +54,7 @@ std::string extras_message(CLI::App& app, CLI::App& cmd) {
     if (&cmd == &app && !extras.empty() && extras.front().rfind("-", 0) != 0)
         return "unknown command '" + extras.front() + "'" +
                suggestion(extras.front(), subcommand_names(app)) + "; the commands are " +
-               joined(subcommand_names(app));
+               text_file::join(subcommand_names(app));
     for (const auto& x : extras)
         if (x.size() > 1 && x[0] == '-') {
             const std::string name = x.substr(0, x.find('='));
@@ -73,7 +68,7 @@ std::string extras_message(CLI::App& app, CLI::App& cmd) {
 // "--output is required" -> "missing --output: <its description>".
 std::string required_message(CLI::App& app, CLI::App& cmd, const std::string& what) {
     if (what == "A subcommand is required")
-        return "no command given; the commands are " + joined(subcommand_names(app)) +
+        return "no command given; the commands are " + text_file::join(subcommand_names(app)) +
                " (marchlab --help says what each does)";
     const std::string where = &cmd == &app ? "" : cmd.get_name() + ": ";
     const std::string suffix = " is required";

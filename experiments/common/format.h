@@ -20,7 +20,7 @@ std::string fmt(const char* format, T... args) {
 // failed.
 inline std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
     std::string list;
-    for (const auto& i : items) list += (list.empty() ? "" : sep) + i;
+    for (size_t i = 0; i < items.size(); ++i) list += (i ? sep : "") + items[i];
     return list;
 }
 
