@@ -50,8 +50,8 @@ MARCH_HD inline float eval_local(const Program& prog, const Instr& in, glm::vec3
                             ? 0.0f
                             : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
-    } else
-        d = sdMandelbulb(p, a.x, int(a.y), a.z);
+    } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
+        d = sdMandelbulb(p, a.x, int(a.y), a.z) * in.inv_lipschitz;
     return d * in.xf.scale;
 }
 

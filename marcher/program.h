@@ -63,7 +63,9 @@ struct Instr {
     std::int16_t skip = 0;       // Bound: length of the guarded subtree
     glm::vec4 param{0.0f};
     Similarity xf;              // leaves: world to local
-    float inv_lipschitz = 1.0f; // leaves: 1 / L of the local function (procedural surfaces)
+    // leaves: 1 / L of the local function (displaced spheres), or the step factor of an
+    // estimate that is not a proven bound (the Mandelbulb)
+    float inv_lipschitz = 1.0f;
 };
 
 // Capacities. Far beyond the paper's scenes; compile() refuses scenes that exceed them.
@@ -82,6 +84,10 @@ struct Program {
     int count = 0;       // instructions used
     int stack_depth = 0; // the largest evaluation stack the code needs (<= kMaxStack)
     Instr code[kMaxInstructions];
+    // False where a leaf is a distance estimate rather than a bound (the Mandelbulb): the
+    // overlap test of over-relaxation (march.h) is only sound for bounds, so such a program is
+    // marched with omega 1 whatever the parameters ask.
+    bool relaxable = true;
     RayRegions regions; // where rays can meet a surface; empty without bounds (ray_clip.h)
 
     int material_count = 0;

@@ -125,7 +125,9 @@ marchlab_test(marcher_tests marcher
   marcher/noise_test.cpp
   marcher/sdf_procedural_test.cpp
   marcher/cloud_test.cpp
-  marcher/bounds_test.cpp)
+  marcher/bounds_test.cpp
+  marcher/gradient_test.cpp
+  marcher/refine_test.cpp)
 target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
