@@ -171,7 +171,8 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                     unsigned((host.height + block.y - 1) / block.y));
     Event start, stop;
     check(cudaEventRecord(start.e), "cudaEventRecord");
-    render_kernel<<<grid, threads>>>(frame, mp, dev_out, host.wants_aovs());
+    render_kernel<<<grid, threads>>>(frame, marcher::params_for_frame(mp, frame), dev_out,
+                                     host.wants_aovs());
     check(cudaGetLastError(), "render kernel launch");
     check(cudaEventRecord(stop.e), "cudaEventRecord");
     check(cudaEventSynchronize(stop.e), "render kernel");

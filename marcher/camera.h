@@ -33,6 +33,9 @@ struct Camera {
         const float sy = (1.0f - 2.0f * y / float(height)) * pose.half_height;
         return {pose.origin, glm::normalize(sx * pose.u + sy * pose.v - pose.w)};
     }
+
+    // The angle one pixel subtends at the image centre (radians; the image plane is at 1).
+    MARCH_HD float pixel_angle() const { return 2.0f * pose.half_height / float(height); }
 };
 
 // Host: the pose for the given view; the camera for that pose and an image size.

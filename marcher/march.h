@@ -3,18 +3,37 @@
 
 #include "marcher/eval.h"
 
+#include <cmath>
+
 namespace marcher {
 
 // Every parameter of the march. Printed into every result file that depends on it. (What is
 // built into the Program, bounding spheres and clipping regions, is compile_options.h's; the
 // presets that set both are preset.h's.)
+// How a hit's normal is computed: from the exact gradient by forward-mode automatic
+// differentiation (one evaluation, eval_gradient.h), or by central differences of the SDF with
+// step normal_h (six evaluations; the paper's method).
+enum class Normals : unsigned char { Ad, Central };
+
+// No limit on t: rays march until they leave the clipping regions or run out of steps.
+inline constexpr float kNoLimit = INFINITY;
+
 struct MarchParams {
-    float eps = 1e-5f;      // hit when d < eps (this includes d < 0: stepped inside)
-    float min_step = 0.0f;  // each step advances t by max(omega d, min_step)
-    float t_max = 100.0f;   // miss once t >= t_max
-    int max_steps = 1000;   // miss once this many SDF evaluations found no hit
-    float normal_h = 1e-4f; // central-difference step of the gradient
-    float omega = 1.0f;     // over-relaxation (Keinert et al. 2014); 1 is plain sphere tracing
+    float eps = 1e-5f;        // hit when d < eps(t) (this includes d < 0: stepped inside)
+    float min_step = 0.0f;    // each step advances t by max(omega d, min_step)
+    float t_max = kNoLimit;   // miss once t >= t_max (only where a user asks for one)
+    int max_steps = 1000;     // miss once this many SDF evaluations found no hit
+    float normal_h = 1e-4f;   // central-difference step of the gradient (Normals::Central)
+    float omega = 1.0f;       // over-relaxation (Keinert et al. 2014); 1 is plain sphere tracing
+    float footprint = 0.0f;   // lambda: eps(t) = max(eps, lambda t theta); 0 keeps eps fixed
+    float pixel_angle = 0.0f; // theta, one pixel's angle: the renderer sets it from its frame
+    bool refine = false;      // refine each hit to the SDF's zero along the ray (refine.h)
+    Normals normals = Normals::Central;
+
+    // The hit threshold at distance t: eps, or the pixel footprint's share of it where that is
+    // larger, as renderers of fractals do, so that detail below a pixel is not resolved
+    // differently by every sample.
+    MARCH_HD float eps_at(float t) const { return glm::max(eps, footprint * pixel_angle * t); }
 };
 
 struct Hit {
@@ -22,6 +41,10 @@ struct Hit {
     float t;   // distance along the unit ray
     int steps; // SDF evaluations spent marching
     int leaf;  // instruction index of the leaf hit, or -1
+    float d;   // the SDF at t
+    // The last point before t known to be outside (d_out > 0), where refinement may bracket
+    // the surface from; t_out = t where there is none (a hit at the first evaluation).
+    float t_out, d_out;
 };
 
 // One ray's march between SDF evaluations. march() and the CPU's batched tracer both advance
@@ -74,7 +97,9 @@ struct MarchState {
             relaxed = false;
             return false;
         }
-        if (d < mp.eps) return true;
+        // A step that cannot move t (d below the float spacing of t, far out) is a hit too:
+        // the distance is then below what the point's coordinates resolve.
+        if (d < mp.eps_at(t) || t + d == t) return true;
         float w = omega;
         if (w > 1.0f && t > t_prev) {
             // the ray's approach rate from the last two points; on a plane approached at
@@ -96,9 +121,9 @@ MARCH_HD inline Hit march(const Program& prog, const MarchParams& mp, const Ray&
     MarchState s(prog, mp, ray);
     while (s.running(mp)) {
         const Sample e = evaluate(prog, ray.origin + s.t * ray.dir);
-        if (s.step(mp, e.d)) return {true, s.t, s.steps, e.leaf};
+        if (s.step(mp, e.d)) return {true, s.t, s.steps, e.leaf, e.d, s.t_prev, s.d_prev};
     }
-    return {false, s.t, s.steps, -1};
+    return {false, s.t, s.steps, -1, 0.0f, s.t, 0.0f};
 }
 
 // The six points of the central-difference gradient: p -+ h along x, y and z.
@@ -111,11 +136,15 @@ struct NormalProbes {
     }
 };
 
-// Unit normal from the SDF at the six probes; zero where the gradient vanishes, not a NaN.
-MARCH_HD inline glm::vec3 normal_from_probes(const float* d) {
-    const glm::vec3 g(d[0] - d[1], d[2] - d[3], d[4] - d[5]);
+// The unit vector along a gradient; zero where the gradient vanishes, not a NaN.
+MARCH_HD inline glm::vec3 unit_normal(glm::vec3 g) {
     const float len = glm::length(g);
     return len > 0.0f ? g / len : glm::vec3(0.0f);
+}
+
+// Unit normal from the SDF at the six probes.
+MARCH_HD inline glm::vec3 normal_from_probes(const float* d) {
+    return unit_normal(glm::vec3(d[0] - d[1], d[2] - d[3], d[4] - d[5]));
 }
 
 // Unit normal by central differences of the whole-scene SDF with step h (6 evaluations).

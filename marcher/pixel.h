@@ -6,6 +6,7 @@
 #include "marcher/cloud.h"
 #include "marcher/frame.h"
 #include "marcher/march.h"
+#include "marcher/refine.h"
 #include "marcher/rng.h"
 
 namespace marcher {
@@ -37,16 +38,41 @@ MARCH_HD inline void shade_trace(const Program& prog, const Ray& ray, Trace& tr)
     tr.color = shade(m, prog.lights, prog.light_count, prog.ambient, tr.normal, ray.dir);
 }
 
+// The march parameters of one render: the pixel angle of its frame, which the footprint's
+// hit threshold grows with (MarchParams::eps_at).
+MARCH_HD inline MarchParams params_for_frame(MarchParams mp, const Frame& f) {
+    mp.pixel_angle = f.camera.pixel_angle();
+    return mp;
+}
+
+// A hit's surface point: t refined to the SDF's zero when asked (refine.h), the leaf there,
+// and, with AD normals, the normal from the gradient of the same evaluation. Returns whether
+// the normal is still to be estimated by central differences at tr.t (Normals::Central), which
+// the batched tracer does in batches.
+MARCH_HD inline bool resolve_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
+                                 const Hit& h, Trace& tr) {
+    tr.hit = true, tr.t = h.t, tr.leaf = h.leaf;
+    if (!mp.refine && mp.normals == Normals::Central) return true;
+    GradSample at;
+    if (mp.refine) {
+        const RefinedHit r = refine_hit(prog, mp, ray, h);
+        tr.t = r.t;
+        at = r.at;
+        if (at.leaf >= 0) tr.leaf = at.leaf;
+    } else {
+        at = evaluate_with_gradient(prog, ray.origin + h.t * ray.dir);
+    }
+    if (mp.normals == Normals::Central) return true;
+    tr.normal = unit_normal(at.grad);
+    return false;
+}
+
 MARCH_HD inline Trace trace(const Program& prog, const MarchParams& mp, const Ray& ray) {
     const Hit h = march(prog, mp, ray);
     Trace tr;
     tr.steps = h.steps;
-    if (h.hit) {
-        tr.hit = true;
-        tr.t = h.t;
-        tr.leaf = h.leaf;
-        tr.normal = estimate_normal(prog, ray.origin + h.t * ray.dir, mp.normal_h);
-    }
+    if (h.hit && resolve_hit(prog, mp, ray, h, tr))
+        tr.normal = estimate_normal(prog, ray.origin + tr.t * ray.dir, mp.normal_h);
     shade_trace(prog, ray, tr);
     return tr;
 }

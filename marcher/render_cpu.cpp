@@ -52,9 +52,11 @@ void render_tile(const Program& prog, const Frame& f, const MarchParams& mp, con
 
 } // namespace
 
-RenderStats render_cpu(const Program& prog, const MarchParams& mp, const RenderSettings& settings,
-                       const image::View& out, const CpuOptions& opt) {
+RenderStats render_cpu(const Program& prog, const MarchParams& params,
+                       const RenderSettings& settings, const image::View& out,
+                       const CpuOptions& opt) {
     const Frame f = make_frame(prog, settings);
+    const MarchParams mp = params_for_frame(params, f);
     check_region(settings, out, opt.x0, opt.y0);
     tbb::combinable<Partial> partial;
     const bool aovs = out.wants_aovs();

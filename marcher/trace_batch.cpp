@@ -7,8 +7,9 @@
 namespace marcher {
 namespace {
 
-// Phase 1: march every ray; fills hit, t, steps, leaf.
-void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n, Trace* out) {
+// Phase 1: march every ray; fills out[i].steps and, for the hits, hits[i].
+void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n, Trace* out,
+               Hit* hits) {
     int lane_ray[kBatch];
     MarchState lane[kBatch] = {};
     PointBatch pts;
@@ -38,7 +39,8 @@ void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int 
             Trace& tr = out[lane_ray[i]];
             MarchState& s = lane[i];
             if (s.step(mp, d[i])) {
-                tr.hit = true, tr.t = s.t, tr.steps = s.steps, tr.leaf = leaf[i];
+                tr.hit = true, tr.steps = s.steps;
+                hits[lane_ray[i]] = {true, s.t, s.steps, leaf[i], d[i], s.t_prev, s.d_prev};
                 continue;
             }
             if (s.running(mp)) {
@@ -53,12 +55,21 @@ void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int 
     }
 }
 
-// Phase 2: normals of the hits, six SDF evaluations each, in full batches.
-void normals_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n, Trace* out) {
-    constexpr int kPerBatch = kBatch / 6;
-    std::vector<int> hits;
+// Phase 2: each hit resolved as trace() resolves it (refined, AD normal); returns the rays whose
+// normals are still to be estimated by central differences.
+std::vector<int>& resolve_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n,
+                              const Hit* hits, Trace* out) {
+    thread_local std::vector<int> central;
+    central.clear();
     for (int i = 0; i < n; ++i)
-        if (out[i].hit) hits.push_back(i);
+        if (out[i].hit && resolve_hit(prog, mp, rays[i], hits[i], out[i])) central.push_back(i);
+    return central;
+}
+
+// Phase 3: central-difference normals, six SDF evaluations each, in full batches.
+void central_normals(const Program& prog, const MarchParams& mp, const Ray* rays,
+                     const std::vector<int>& hits, Trace* out) {
+    constexpr int kPerBatch = kBatch / 6;
     PointBatch pts;
     float d[kBatch];
     int leaf[kBatch];
@@ -83,8 +94,10 @@ void normals_all(const Program& prog, const MarchParams& mp, const Ray* rays, in
 } // namespace
 
 void trace_batch(const Program& prog, const MarchParams& mp, const Ray* rays, int n, Trace* out) {
-    march_all(prog, mp, rays, n, out);
-    normals_all(prog, mp, rays, n, out);
+    thread_local std::vector<Hit> hits;
+    hits.resize(size_t(n));
+    march_all(prog, mp, rays, n, out, hits.data());
+    central_normals(prog, mp, rays, resolve_all(prog, mp, rays, n, hits.data(), out), out);
     for (int i = 0; i < n; ++i) shade_trace(prog, rays[i], out[i]);
 }
 

@@ -11,6 +11,9 @@ marcher::Preset MarchOptions::preset_with_overrides() const {
     if (max_steps) mp.max_steps = *max_steps;
     if (normal_h) mp.normal_h = *normal_h;
     if (omega) mp.omega = *omega;
+    if (footprint) mp.footprint = *footprint;
+    if (refine) mp.refine = *refine;
+    if (normals) mp.normals = *normals == "ad" ? marcher::Normals::Ad : marcher::Normals::Central;
     if (bounds) p.compile.bounds = *bounds;
     if (clip) p.compile.clip = *clip;
     return p;
@@ -18,26 +21,37 @@ marcher::Preset MarchOptions::preset_with_overrides() const {
 
 void add_march_options(CLI::App* cmd, MarchOptions& m) {
     cmd->add_option("--preset", m.preset,
-                    "Compile options and march parameters: precise (eps 1e-5, min step 0, t_max "
-                    "100, 1000 steps, "
-                    "normal h 1e-4, omega 1.6, bounds and clipping on) or paper (eps = float "
-                    "machine epsilon, "
-                    "min step 1e-3, t_max "
-                    "1000, no practical step cap, normal h 1e-3, omega 1, no bounds or clipping)")
+                    "Compile options and march parameters: precise (eps 1e-5, min step 0, no "
+                    "t_max, 1000 steps, omega 1.6, hits refined to the SDF's zero, AD normals, "
+                    "bounds and clipping on) or paper (eps = float machine epsilon, min step "
+                    "1e-3, t_max 1000, no practical step cap, omega 1, central-difference "
+                    "normals with h 1e-3, no refinement, bounds or clipping)")
         ->check(cli::one_of({"precise", "paper"}))
         ->capture_default_str();
     cmd->add_option("--eps", m.eps, "Hit threshold: a hit when d < eps (overrides the preset)")
         ->transform(cli::positive_number());
     cmd->add_option("--min-step", m.min_step, "Smallest step along the ray (overrides the preset)")
         ->transform(cli::non_negative_number());
-    cmd->add_option("--t-max", m.t_max, "Largest distance along the ray (overrides the preset)")
+    cmd->add_option("--t-max", m.t_max,
+                    "Largest distance along the ray (overrides the preset; the precise preset "
+                    "has none: rays march until they leave the surfaces' bounding regions)")
         ->transform(cli::positive_number());
     cmd->add_option("--max-steps", m.max_steps,
                     "Most SDF evaluations per ray (overrides the preset)")
         ->transform(cli::int_range(1, 1 << 30));
     cmd->add_option("--normal-h", m.normal_h,
-                    "Central-difference step for normals (overrides the preset)")
+                    "Central-difference step for --normals central (overrides the preset)")
         ->transform(cli::positive_number());
+    cmd->add_option("--normals", m.normals,
+                    "Normals from the exact gradient by automatic differentiation (ad, one "
+                    "evaluation) or by central differences with step --normal-h (central, six); "
+                    "overrides the preset")
+        ->check(cli::one_of({"ad", "central"}));
+    cmd->add_option("--footprint", m.footprint,
+                    "Pixel-footprint detail: the hit threshold grows with distance as "
+                    "max(eps, footprint * t * pixel angle); 0 keeps eps fixed (overrides the "
+                    "preset)")
+        ->transform(cli::non_negative_number());
     cmd->add_option("--omega", m.omega,
                     "Over-relaxation factor in [1, 2): steps of omega d, falling back to plain "
                     "steps where consecutive unbounding spheres stop overlapping (overrides the "
@@ -51,6 +65,12 @@ void add_march_options(CLI::App* cmd, MarchOptions& m) {
     cmd->add_flag_callback(
         "--no-bounds", [&m] { m.bounds = false; },
         "Evaluate every subtree at every point (overrides the preset)");
+    cmd->add_flag_callback(
+        "--refine", [&m] { m.refine = true; },
+        "Refine each hit to the SDF's zero along the ray (overrides the preset)");
+    cmd->add_flag_callback(
+        "--no-refine", [&m] { m.refine = false; },
+        "Keep the march's hit, within eps of the surface (overrides the preset)");
     cmd->add_flag_callback(
         "--clip", [&m] { m.clip = true; },
         "March each ray only where it meets the surfaces' bounding regions "

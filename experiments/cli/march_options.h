@@ -11,8 +11,9 @@
 
 struct MarchOptions {
     std::string preset = "precise";
-    std::optional<float> eps, min_step, t_max, normal_h, omega;
-    std::optional<bool> bounds, clip;
+    std::optional<float> eps, min_step, t_max, normal_h, omega, footprint;
+    std::optional<bool> bounds, clip, refine;
+    std::optional<std::string> normals;
     std::optional<int> max_steps;
 
     // The preset with the given overrides applied.

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -157,7 +158,9 @@ validate::SceneResult validate_scene(const std::string& path, const scene::Scene
     req.threads = a.threads;
     req.tool_timeout_s = a.tool_timeout_s;
     req.aovs = true;
-    req.max_distance = req.march.t_max; // the marcher gives up there; so do the references
+    // Where the marcher has a t_max the references stop there too; without one (the precise
+    // preset) they are not cut off.
+    if (std::isfinite(req.march.t_max)) req.max_distance = req.march.t_max;
     const std::vector<std::string> refs = a.ordered_references();
     std::vector<std::string> names = {"marcher"};
     names.insert(names.end(), refs.begin(), refs.end());
@@ -263,13 +266,16 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
     run.renderers.insert(run.renderers.end(), refs.begin(), refs.end());
     const validate::Thresholds limits = run.applied();
     const marcher::Preset preset = a.march.preset_with_overrides();
-    run.parameters = {{"preset", a.march.preset},
-                      {"march", run_info::to_json(preset.march)},
-                      {"compile", run_info::to_json(preset.compile)},
-                      {"spp", 1},
-                      {"threads", cli::threads_used(a.threads)},
-                      {"references", refs},
-                      {"reference_max_distance", "t_max"}};
+    run.parameters = {
+        {"preset", a.march.preset},
+        {"march", run_info::to_json(preset.march)},
+        {"compile", run_info::to_json(preset.compile)},
+        {"spp", 1},
+        {"threads", cli::threads_used(a.threads)},
+        {"references", refs},
+        {"reference_max_distance", std::isfinite(preset.march.t_max)
+                                       ? "t_max: references cut off where the marcher stops"
+                                       : "none: no t_max, references not cut off"}};
     std::vector<NamedImage> images;
     std::vector<std::string> failed;
     for (const LoadedScene& l : scenes) {

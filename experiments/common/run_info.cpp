@@ -2,6 +2,7 @@
 
 #include "experiments/common/build_info.h"
 
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <thread>
@@ -49,9 +50,17 @@ nlohmann::json build_json() {
 }
 
 nlohmann::json to_json(const marcher::MarchParams& mp) {
-    return {{"eps", mp.eps},           {"min_step", mp.min_step},
-            {"t_max", mp.t_max},       {"max_steps", mp.max_steps},
-            {"normal_h", mp.normal_h}, {"omega", mp.omega}};
+    // null: no t_max (JSON has no infinity)
+    const nlohmann::json t_max = std::isinf(mp.t_max) ? nlohmann::json() : nlohmann::json(mp.t_max);
+    return {{"eps", mp.eps},
+            {"min_step", mp.min_step},
+            {"t_max", t_max},
+            {"max_steps", mp.max_steps},
+            {"normal_h", mp.normal_h},
+            {"omega", mp.omega},
+            {"footprint", mp.footprint},
+            {"refine", mp.refine},
+            {"normals", mp.normals == marcher::Normals::Ad ? "ad" : "central"}};
 }
 
 nlohmann::json to_json(const marcher::CompileOptions& co) {

@@ -1,0 +1,175 @@
+// marcher/refine.h and the march's reach: refined hits against closed-form ray intersections,
+// the bracket that keeps a hit on its own surface, hits at any float distance (no t_max), and
+// the footprint's growing threshold.
+#include "marcher/pixel.h"
+#include "marcher/preset.h"
+#include "tests/support/scene_text.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+// First root of |o + t d - c| = r in double, or -1.
+double ray_sphere(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, double r) {
+    const glm::dvec3 oc = o - c;
+    const double b = glm::dot(oc, d), q = glm::dot(oc, oc) - r * r;
+    const double disc = b * b - q;
+    if (disc < 0.0) return -1.0;
+    const double t = -b - std::sqrt(disc);
+    return t >= 0.0 ? t : -1.0;
+}
+
+// The float spacing at x.
+double ulp(double x) {
+    const float f = float(x);
+    return double(std::nextafter(f, INFINITY)) - double(f);
+}
+
+const char* kSphere =
+    R"([{"type": "sphere", "radius": 0.5, "transform": {"translate": [0.2, -0.1, -2]}, "material": "white"}])";
+
+marcher::Ray ray_from(glm::dvec3 o, glm::dvec3 d) {
+    return {glm::vec3(o), glm::normalize(glm::vec3(d))};
+}
+
+} // namespace
+
+TEST_CASE("refined sphere hits lie at the analytic depth to float precision", "[refine]") {
+    const auto prog = test::compile_surfaces(kSphere);
+    const glm::dvec3 c(0.2, -0.1, -2.0);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    REQUIRE(mp.refine);
+    marcher::MarchParams plain = mp;
+    plain.refine = false;
+    int hits = 0;
+    double worst_ulps = 0.0, worst_plain = 0.0, worst_deg = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+        const marcher::Ray ray = ray_from({0, 0, 0}, {u(rng), u(rng), -1.0});
+        const glm::dvec3 d(ray.dir);
+        const double t_true = ray_sphere(glm::dvec3(0.0), d, c, 0.5);
+        if (t_true < 0.0) continue;
+        const glm::dvec3 n_true = glm::normalize(t_true * d - c);
+        const double cos_theta = std::abs(glm::dot(n_true, d));
+        if (cos_theta < 0.05) continue; // beyond max_steps this close to the silhouette
+        const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+        const marcher::Trace tp = marcher::trace(*prog, plain, ray);
+        CAPTURE(d.x, d.y, d.z, t_true, tr.t, cos_theta);
+        REQUIRE(tr.hit);
+        ++hits;
+        // The float evaluation of |p - c| - r is exact to ~1 ulp of |p - c|; along the ray
+        // that is 1 / cos theta of it. Refinement must reach that; the march alone stops up to
+        // eps / cos theta short.
+        const double err = std::abs(double(tr.t) - t_true) / ulp(t_true) * cos_theta;
+        CHECK(err <= 4.0);
+        worst_ulps = std::max(worst_ulps, err);
+        worst_plain = std::max(worst_plain, std::abs(double(tp.t) - t_true));
+        const double deg =
+            glm::degrees(std::acos(std::min(1.0, glm::dot(glm::dvec3(tr.normal), n_true))));
+        CHECK(deg < 2e-4);
+        worst_deg = std::max(worst_deg, deg);
+    }
+    CHECK(hits > 500);
+    // the comparison that shows what refinement buys
+    CHECK(worst_plain > 100.0 * worst_ulps * ulp(2.0));
+    WARN("refined: worst " << worst_ulps << " ulp * cos theta, normal " << worst_deg
+                           << " deg; unrefined worst |dt| " << worst_plain);
+}
+
+TEST_CASE("refinement finds a thin box's front face, never its back or the floor behind",
+          "[refine]") {
+    // A sheet 2e-4 thick (its faces z = -2 +- 1e-4) in front of a floor plane z = -3.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "box", "half_extents": [20, 20, 0.0001], "transform": {"translate": [0, 0, -2]}, "material": "white"},
+            {"type": "plane", "normal": [0, 0, 1], "offset": -3, "material": "white"}])");
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    for (const double slope : {0.0, 0.3, 0.9, 2.0, 4.0, 20.0}) {
+        const marcher::Ray ray = ray_from({0, 0, 0}, {slope * 0.2, slope * 0.1, -1.0});
+        const glm::dvec3 d(ray.dir);
+        const double t_front = (2.0 - 1e-4) / -d.z; // z = -2 + 1e-4
+        const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+        CAPTURE(slope, t_front, tr.t);
+        REQUIRE(tr.hit);
+        CHECK(tr.leaf == 0);
+        CHECK(std::abs(double(tr.t) - t_front) <= 4.0 * ulp(t_front) / std::abs(d.z));
+        CHECK(tr.normal.z == Approx(1.0f).margin(1e-6));
+    }
+}
+
+TEST_CASE("a ray grazing a sphere within eps keeps the march's hit on that sphere", "[refine]") {
+    // Passes 0.5e-5 outside a sphere of radius 0.5 centred on (0, 0, -2); a floor z = -4 lies
+    // behind. The march counts the near miss as a hit (d < eps); there is no zero crossing to
+    // refine to, and the look-ahead must not run on to the floor.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "sphere", "radius": 0.5, "transform": {"translate": [0, 0, -2]}, "material": "white"},
+            {"type": "plane", "normal": [0, 0, 1], "offset": -4, "material": "white"}])");
+    const double miss = 0.5 + 0.5e-5, sin_a = miss / 2.0;
+    const glm::dvec3 d(sin_a, 0.0, -std::sqrt(1.0 - sin_a * sin_a));
+    const marcher::Ray ray = ray_from({0, 0, 0}, d);
+    const double t_tangent = std::sqrt(4.0 - miss * miss);
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    const marcher::Hit h = marcher::march(*prog, mp, ray);
+    const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+    CAPTURE(h.hit, h.t, tr.t, t_tangent);
+    if (!h.hit) return; // the march stepped past the near miss: nothing to refine (checked below)
+    CHECK(tr.leaf == 0);
+    CHECK(std::abs(double(tr.t) - t_tangent) < 0.01);
+    CHECK(tr.t == h.t); // no crossing was bracketed, so the march's t stands
+}
+
+TEST_CASE("without a t_max, a far ground plane is hit at its analytic depth", "[refine][t_max]") {
+    // A camera h above the plane y = 0 looking down at 1 in 10 meets it at t = 10 h. At
+    // h = 1e5 the float spacing of t (0.125) is far above eps: the march accepts the hit
+    // where a step can no longer move t, and refinement converges to the float nearest.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "white"}])");
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    REQUIRE(std::isinf(mp.t_max));
+    for (const double h : {10.0, 1e3, 1e5}) {
+        const glm::dvec3 d(std::sqrt(0.99), -0.1, 0.0);
+        const marcher::Ray ray = ray_from({0, h, 0}, d);
+        const double t_true = double(ray.origin.y) / -double(ray.dir.y);
+        const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+        CAPTURE(h, t_true, tr.t, tr.steps);
+        REQUIRE(tr.hit);
+        CHECK(std::abs(double(tr.t) - t_true) <= 0.5e-6 * t_true);
+        CHECK(tr.normal == glm::vec3(0.0f, 1.0f, 0.0f));
+
+        marcher::MarchParams capped = mp;
+        capped.t_max = float(0.5 * t_true); // an explicit t_max still cuts the ray off
+        CHECK_FALSE(marcher::trace(*prog, capped, ray).hit);
+    }
+}
+
+TEST_CASE("the footprint threshold grows with distance and stops rays sooner", "[footprint]") {
+    marcher::MarchParams mp = marcher::precise_preset().march;
+    CHECK(mp.eps_at(1e6f) == mp.eps); // off by default
+    mp.footprint = 2.0f;
+    mp.pixel_angle = 1e-6f;
+    CHECK(mp.eps_at(1.0f) == mp.eps);
+    CHECK(mp.eps_at(100.0f) == Approx(2e-4f));
+    mp.pixel_angle = 1e-3f;
+
+    // A floor approached at a shallow angle: with the footprint the march stops where d
+    // drops below 2 t theta, in fewer steps, and still within that of the surface.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "white"}])");
+    const marcher::Ray ray = ray_from({0, 10, 0}, {1.0, -0.1, 0.0});
+    mp.refine = false;
+    marcher::MarchParams fixed = mp;
+    fixed.footprint = 0.0f;
+    const marcher::Hit a = marcher::march(*prog, fixed, ray), b = marcher::march(*prog, mp, ray);
+    REQUIRE(a.hit);
+    REQUIRE(b.hit);
+    CHECK(b.steps < a.steps);
+    CHECK(b.d < mp.eps_at(b.t));
+    CHECK(b.d >= 0.0f);
+    // the camera's own pixel angle: 2 tan(vfov / 2) / height at the image centre
+    const marcher::Camera cam = marcher::make_camera(
+        marcher::make_camera_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 90.0f), 200, 100);
+    CHECK(cam.pixel_angle() == Approx(0.02f));
+}
