@@ -201,6 +201,15 @@ add_test(NAME validate_canonical_scenes_precise
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
 
+# No t_max (issue 15): hits beyond t = 100 in a corner, against references not cut off, with
+# no pixel hit by one renderer only.
+add_test(NAME validate_far_ground_no_t_max
+         COMMAND marchlab validate tests/data/far_ground.json --preset precise
+                 --references embree,povray --out ${CMAKE_CURRENT_BINARY_DIR}/validation-far-ground
+                 --floors --max-mask-percent 0
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate_far_ground_no_t_max PROPERTIES LABELS "experiments;external")
+
 # Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
 # depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
 # >= 99.5 % for every pair). Small images: Blender's start-up and Booleans dominate.

@@ -313,8 +313,13 @@ def main():
 
         def desc(p):
             m = p["march"]
-            return (f"eps {m['eps']:.3g}, min step {m['min_step']:g}, t_max {m['t_max']:g}, "
-                    f"max steps {m['max_steps']}, normal h {m['normal_h']:.3g}")
+            t_max = "none" if m["t_max"] is None else f"{m['t_max']:g}"
+            normals = m.get("normals", "central")
+            normals = (f"normals by central differences with h {m['normal_h']:.3g}"
+                       if normals == "central" else "AD normals")
+            refine = ", hits refined" if m.get("refine") else ""
+            return (f"eps {m['eps']:.3g}, min step {m['min_step']:g}, t_max {t_max}, "
+                    f"max steps {m['max_steps']}, {normals}{refine}")
         pm, pc = presets["precise"]["march"], presets["precise"]["compile"]
         w(f"Presets (`marcher/preset.h`): *precise*: {desc(presets['precise'])}, "
           f"over-relaxation omega {pm.get('omega', 1):g}, bounding spheres "

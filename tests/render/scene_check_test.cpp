@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cmath>
 #include <initializer_list>
 #include <string_view>
 
@@ -212,7 +213,10 @@ TEST_CASE("a surface beyond t_max is reported with the distance, and found with 
     // Radius 10 at 150: 0.067 across on the image plane, where the probe's ray aimed at its
     // centre passes 0.044 from it.
     const std::string text = scene_with(kAhead, cat({"[", sphere(10, 0, 0, -150), "]"}));
-    const auto r = check(text); // precise preset: t_max 100
+    render::CheckOptions near; // a t_max is the user's own choice: the precise preset has none
+    near.preset.march.t_max = 100.0f;
+    CHECK(check(text).warnings.empty());
+    const auto r = check(text, near);
     CAPTURE(all_messages(r));
     CHECK(codes(r) == std::vector<WarningCode>{WarningCode::BeyondTMax, WarningCode::NothingHit});
     CHECK(warning(r, WarningCode::BeyondTMax).message.find("at least 140 from the camera") !=
@@ -243,10 +247,13 @@ TEST_CASE("a plane no ray heads toward is out of view, and one ahead is seen", "
     CHECK(ahead.probe_hits > 0);
 
     // 200 below, the nearest ray of the image (straight down the lower edge, 30 degrees below
-    // the horizon) meets it at 200 / sin(30 deg) = 400, beyond t_max.
+    // the horizon) meets it at 200 / sin(30 deg) = 400, beyond a t_max of 100.
+    render::CheckOptions near;
+    near.preset.march.t_max = 100.0f;
     const auto high =
         check(scene_with(R"({"lookfrom": [0, 200, 0], "lookat": [0, 200, -1], "vfov": 60})",
-                         R"([{"type": "plane", "material": "white"}])"));
+                         R"([{"type": "plane", "material": "white"}])"),
+              near);
     CAPTURE(all_messages(high));
     REQUIRE(has(high, WarningCode::BeyondTMax));
     CHECK(warning(high, WarningCode::BeyondTMax).message.find("at least 400 from the camera") !=
@@ -397,6 +404,7 @@ TEST_CASE("a reference's check takes its max distance for t_max", "[render]") {
     req.max_distance = 100.0;
     CHECK(render::check_options(req).preset.march.t_max == 100.0f);
     req.backend = render::Backend::Cpu;
+    CHECK(std::isinf(render::check_options(req).preset.march.t_max)); // the precise preset
     req.march.t_max = 7.0f;
     CHECK(render::check_options(req).preset.march.t_max == 7.0f);
 }
