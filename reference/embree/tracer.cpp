@@ -9,7 +9,9 @@
 namespace reference {
 namespace {
 
-// Bounds that contain every ray a validation traces (the marcher stops at t_max <= 1000).
+// Bounds of unbounded solids (planes, infinite cylinders): hits beyond 1e5 are not found.
+// The precise preset has no t_max, so a validation relies on its scenes' hits lying far
+// within (tests/data/far_ground.json reaches 173).
 constexpr float kUnbounded = 1e5f;
 
 struct Crossing {
