@@ -396,6 +396,22 @@ def main():
                 extra += " | — | —"
             w(f"| {label} | {image} | " + " | ".join(cells) + f" | {extra} |")
         w("")
+        w("## Exact answers: what refinement and AD normals cost (all threads)")
+        w("")
+        w("The precise preset (hits refined to the SDF's zero, normals from the exact gradient "
+          "by forward-mode AD: `marcher/refine.h`, `marcher/eval_gradient.h`) against the same "
+          "march with the march's own hits and central-difference normals (six evaluations, "
+          "h = 1e-4). Steps per ray count the march only, the same in both; the refinement's "
+          "and the normals' evaluations show in the time alone.")
+        w("")
+        w("| scene | s central, unrefined | s AD, refined | time ratio |")
+        w("|---|---:|---:|---:|")
+        for label, v in scenes.items():
+            c, a = v.get("central"), v.get("precise")
+            if c and a and "error" not in c and "error" not in a:
+                w(f"| {label} | {seconds(c):.3f} | {seconds(a):.3f} | "
+                  f"{seconds(a) / seconds(c):.2f}x |")
+        w("")
 
     # --- Floors --------------------------------------------------------------------------
     w("## Floors")

@@ -8,7 +8,8 @@
 // the paper preset on one thread (its semantics differ: a 0.001 minimum step and t_max 1000).
 //
 // On every canonical and figure scene, all threads: the marcher plain, with each
-// acceleration alone (relax, bounds, clip), with all (precise), and Embree where the scene is
+// acceleration alone (relax, bounds, clip), with all (precise), the precise preset without
+// refinement and with central-difference normals (central), and Embree where the scene is
 // analytic.
 //
 // items_per_second is rays/s (colour samples traced, wall clock); the counters are the
@@ -100,7 +101,9 @@ void BM_embree(benchmark::State& state, const Target* t, int threads, bool* warm
     state.counters["s_per_frame"] = seconds / double(state.iterations());
 }
 
-// The march variants compared: plain sphere tracing, each acceleration alone, all of them.
+// The march variants compared: plain sphere tracing, each acceleration alone, all of them; and
+// the precise preset's march with the unrefined hits and central-difference normals it had
+// before exact answers (issue 15), to price refinement and AD normals.
 struct Variant {
     const char* name;
     marcher::Preset preset;
@@ -112,11 +115,14 @@ std::vector<Variant> variants() {
     relax.march.omega = marcher::precise_preset().march.omega;
     bounds.compile.bounds = true;
     clip.compile.clip = true;
+    marcher::Preset central = marcher::precise_preset();
+    central.march.refine = false, central.march.normals = marcher::Normals::Central;
     return {{"plain", plain},
             {"relax", relax},
             {"bounds", bounds},
             {"clip", clip},
-            {"precise", marcher::precise_preset()}};
+            {"precise", marcher::precise_preset()},
+            {"central", central}};
 }
 
 bool analytic(const scene::Scene& s) {
