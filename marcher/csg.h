@@ -8,30 +8,40 @@
 // operation; smin <= min and smax >= max for every k >= 0.
 #pragma once
 
+#include "marcher/dual.h"
 #include "marcher/hd.h"
 
 namespace marcher {
 
-MARCH_HD inline float opUnion(float a, float b) {
-    return glm::min(a, b);
+// Templates over float and Dual (marcher/dual.h): for Dual, min and max carry the chosen
+// operand's gradient, and the smooth min's derivative, the convex combination of the
+// operands' gradients with weights (1 -+ h / k) / 2, falls out of the arithmetic.
+template <Real S>
+MARCH_HD inline S opUnion(S a, S b) {
+    return math::min(a, b);
 }
-MARCH_HD inline float opIntersection(float a, float b) {
-    return glm::max(a, b);
+template <Real S>
+MARCH_HD inline S opIntersection(S a, S b) {
+    return math::max(a, b);
 }
 // a with b carved out.
-MARCH_HD inline float opDifference(float a, float b) {
-    return glm::max(a, -b);
+template <Real S>
+MARCH_HD inline S opDifference(S a, S b) {
+    return math::max(a, -b);
 }
 
-MARCH_HD inline float opSmoothUnion(float a, float b, float k) {
-    if (!(k > 0.0f)) return glm::min(a, b);
-    const float h = glm::max(k - glm::abs(a - b), 0.0f);
-    return glm::min(a, b) - h * h * 0.25f / k;
+template <Real S>
+MARCH_HD inline S opSmoothUnion(S a, S b, float k) {
+    if (!(k > 0.0f)) return math::min(a, b);
+    const S h = math::max(k - math::abs(a - b), 0.0f);
+    return math::min(a, b) - h * h * 0.25f / k;
 }
-MARCH_HD inline float opSmoothIntersection(float a, float b, float k) {
+template <Real S>
+MARCH_HD inline S opSmoothIntersection(S a, S b, float k) {
     return -opSmoothUnion(-a, -b, k);
 }
-MARCH_HD inline float opSmoothDifference(float a, float b, float k) {
+template <Real S>
+MARCH_HD inline S opSmoothDifference(S a, S b, float k) {
     return opSmoothIntersection(a, -b, k);
 }
 

@@ -2,7 +2,9 @@
 //
 // The per-instruction work is written once, as eval_primitive<op> and combine_op<op>; the
 // scalar interpreter here (host and device) and the batched one in eval_batch.h (CPU) both
-// call these, so they produce bit-identical distances.
+// call these, so they produce bit-identical distances. Both are templates over the number
+// type (marcher/dual.h), so eval_gradient.h's interpreter runs the same code on Dual numbers
+// and gets values bit-identical to these with exact gradients.
 #pragma once
 
 #include "marcher/csg.h"
@@ -20,11 +22,13 @@ struct Sample {
     int leaf; // instruction index of the leaf that determines d, or -1
 };
 
-// One leaf at a point p already in the leaf's frame: its SDF, as a world distance.
-template <Op op>
-MARCH_HD inline float eval_local(const Program& prog, const Instr& in, glm::vec3 p) {
+// One leaf at a point p already in the leaf's frame: its SDF, as a world distance. p is a
+// glm::vec3 (a float distance) or a DualVec3 (the distance and its gradient in p).
+template <Op op, Real3 V3>
+MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V3 p) {
+    using S = scalar_of<V3>;
     const glm::vec4 a = in.param;
-    float d;
+    S d;
     if constexpr (op == Op::Sphere)
         d = sdSphere(p, a.x);
     else if constexpr (op == Op::Box)
@@ -40,15 +44,17 @@ MARCH_HD inline float eval_local(const Program& prog, const Instr& in, glm::vec3
     else if constexpr (op == Op::Plane)
         d = sdPlane(p, glm::vec3(a), a.w);
     else if constexpr (op == Op::PerturbedSphere) {
-        const float len = glm::length(p), reach = glm::abs(a.y);
-        const float v =
-            len - (a.x + reach) > reach ? 0.0f : sdPerturbedSphere(p, a.x, a.y, a.z, a.w);
+        const S len = math::length(p);
+        const float reach = glm::abs(a.y);
+        const S v =
+            len - (a.x + reach) > reach ? S(0.0f) : sdPerturbedSphere(p, a.x, a.y, a.z, a.w);
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
     } else if constexpr (op == Op::PerlinSphere) {
-        const float len = glm::length(p), reach = glm::abs(a.y) * kPerlinBound;
-        const float v = len - (a.x + reach) > reach
-                            ? 0.0f
-                            : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
+        const S len = math::length(p);
+        const float reach = glm::abs(a.y) * kPerlinBound;
+        const S v = len - (a.x + reach) > reach
+                        ? S(0.0f)
+                        : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
         d = sdMandelbulb(p, a.x, int(a.y), a.z) * in.inv_lipschitz;
@@ -77,15 +83,16 @@ MARCH_HD inline bool bound_skips(float bound, float so_far) {
 }
 
 // Combines a (below) and b (top of stack). The leaf of the operand that decides the value is
-// kept, so a difference's cut face reports the subtracted solid.
-template <Op op>
-MARCH_HD inline Sample combine_op(float k, Sample a, Sample b) {
+// kept, so a difference's cut face reports the subtracted solid. Smp is Sample, or any
+// {d, leaf} pair whose d is a Real (eval_gradient.h's DualSample).
+template <Op op, class Smp>
+MARCH_HD inline Smp combine_op(float k, Smp a, Smp b) {
     if constexpr (op == Op::Union)
         return a.d <= b.d ? a : b;
     else if constexpr (op == Op::Intersection)
         return a.d >= b.d ? a : b;
     else if constexpr (op == Op::Difference)
-        return a.d >= -b.d ? a : Sample{-b.d, b.leaf};
+        return a.d >= -b.d ? a : Smp{-b.d, b.leaf};
     else if constexpr (op == Op::SmoothUnion)
         return {opSmoothUnion(a.d, b.d, k), a.d <= b.d ? a.leaf : b.leaf};
     else if constexpr (op == Op::SmoothIntersection)

@@ -12,8 +12,13 @@
 // Lipschitz bounds. A displaced surface sd(p) + a * noise(f * p) is sphere traced with its step
 // divided by 1 + a * f * K, where K bounds |grad noise|. kPerlinLipschitz and fbm_lipschitz()
 // give such K; the derivation is at kPerlinLipschitz.
+//
+// Generic. perlin, fbm, their helpers and noise_sin are templates over the number type
+// (marcher/dual.h): float gives the noise, Dual also its exact gradient (the lattice cell,
+// the hashes and the sine's quadrant come from the value alone, so they are constants).
 #pragma once
 
+#include "marcher/dual.h"
 #include "marcher/hd.h"
 #include "marcher/rng.h"
 
@@ -54,7 +59,8 @@ MARCH_HD inline PerlinTable make_perlin_table(std::uint32_t seed) {
 // Perlin's quintic fade 6t^5 - 15t^4 + 10t^3: 0 at t = 0, 1 at t = 1, first and second
 // derivatives 0 at both ends (so the noise is C2 across cell faces). Its derivative
 // 30 t^2 (1 - t)^2 peaks at t = 1/2 with the value 15/8.
-MARCH_HD inline float perlin_fade(float t) {
+template <Real S>
+MARCH_HD inline S perlin_fade(S t) {
     return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f);
 }
 
@@ -64,7 +70,8 @@ MARCH_HD inline float perlin_fade(float t) {
 // set to 16 so that a 4-bit mask selects it, repeating (1,1,0), (-1,1,0), (0,-1,1), (0,-1,-1)
 // as Perlin's paper prescribes (the four sum to zero, so the padding adds no bias in the
 // mean).
-MARCH_HD inline float perlin_grad_dot(int h, float x, float y, float z) {
+template <Real S>
+MARCH_HD inline S perlin_grad_dot(int h, S x, S y, S z) {
     switch (h & 15) {
     case 0:
         return x + y;
@@ -101,7 +108,8 @@ MARCH_HD inline float perlin_grad_dot(int h, float x, float y, float z) {
     }
 }
 
-MARCH_HD inline float perlin_lerp(float t, float a, float b) {
+template <Real S>
+MARCH_HD inline S perlin_lerp(S t, S a, S b) {
     return a + t * (b - a);
 }
 
@@ -117,33 +125,35 @@ MARCH_HD inline float perlin_lerp(float t, float a, float b) {
 // is then exactly 0, so only corner 000 has weight, and its value is g . 0. Lipschitz constant
 // kPerlinLipschitz. Valid while |p| < 2^31 (the integer conversion), and precise while
 // frac(p) is, i.e. for |p| well below 2^23.
-MARCH_HD inline float perlin(const PerlinTable& t, glm::vec3 p) {
-    const glm::vec3 fl = glm::floor(p);
-    const glm::vec3 f = p - fl;
+template <Real3 V3>
+MARCH_HD inline scalar_of<V3> perlin(const PerlinTable& t, V3 p) {
+    using S = scalar_of<V3>;
+    const glm::vec3 fl = glm::floor(math::value(p));
+    const V3 f = p - fl;
     const int X = static_cast<int>(fl.x) & 255;
     const int Y = static_cast<int>(fl.y) & 255;
     const int Z = static_cast<int>(fl.z) & 255;
-    const float u = perlin_fade(f.x), v = perlin_fade(f.y), w = perlin_fade(f.z);
+    const S u = perlin_fade(f.x), v = perlin_fade(f.y), w = perlin_fade(f.z);
 
     // Hash of corner (X+i, Y+j, Z+k): perm[perm[perm[X+i] + Y+j] + Z+k].
     const int A = t.perm[X] + Y, B = t.perm[X + 1] + Y;
     const int AA = t.perm[A] + Z, AB = t.perm[A + 1] + Z;
     const int BA = t.perm[B] + Z, BB = t.perm[B + 1] + Z;
 
-    const float x0 = f.x, x1 = f.x - 1.0f;
-    const float y0 = f.y, y1 = f.y - 1.0f;
-    const float z0 = f.z, z1 = f.z - 1.0f;
-    const float n000 = perlin_grad_dot(t.perm[AA], x0, y0, z0);
-    const float n100 = perlin_grad_dot(t.perm[BA], x1, y0, z0);
-    const float n010 = perlin_grad_dot(t.perm[AB], x0, y1, z0);
-    const float n110 = perlin_grad_dot(t.perm[BB], x1, y1, z0);
-    const float n001 = perlin_grad_dot(t.perm[AA + 1], x0, y0, z1);
-    const float n101 = perlin_grad_dot(t.perm[BA + 1], x1, y0, z1);
-    const float n011 = perlin_grad_dot(t.perm[AB + 1], x0, y1, z1);
-    const float n111 = perlin_grad_dot(t.perm[BB + 1], x1, y1, z1);
+    const S x0 = f.x, x1 = f.x - 1.0f;
+    const S y0 = f.y, y1 = f.y - 1.0f;
+    const S z0 = f.z, z1 = f.z - 1.0f;
+    const S n000 = perlin_grad_dot(t.perm[AA], x0, y0, z0);
+    const S n100 = perlin_grad_dot(t.perm[BA], x1, y0, z0);
+    const S n010 = perlin_grad_dot(t.perm[AB], x0, y1, z0);
+    const S n110 = perlin_grad_dot(t.perm[BB], x1, y1, z0);
+    const S n001 = perlin_grad_dot(t.perm[AA + 1], x0, y0, z1);
+    const S n101 = perlin_grad_dot(t.perm[BA + 1], x1, y0, z1);
+    const S n011 = perlin_grad_dot(t.perm[AB + 1], x0, y1, z1);
+    const S n111 = perlin_grad_dot(t.perm[BB + 1], x1, y1, z1);
 
-    const float nx00 = perlin_lerp(u, n000, n100), nx10 = perlin_lerp(u, n010, n110);
-    const float nx01 = perlin_lerp(u, n001, n101), nx11 = perlin_lerp(u, n011, n111);
+    const S nx00 = perlin_lerp(u, n000, n100), nx10 = perlin_lerp(u, n010, n110);
+    const S nx01 = perlin_lerp(u, n001, n101), nx11 = perlin_lerp(u, n011, n111);
     return perlin_lerp(w, perlin_lerp(v, nx00, nx10), perlin_lerp(v, nx01, nx11));
 }
 
@@ -189,9 +199,11 @@ inline constexpr float kPerlinLipschitz = 3.76f;
 // Fractal Brownian motion: sum over i < octaves of gain^i * perlin(lacunarity^i * p), divided
 // by the sum of |gain^i| (the amplitudes), so that |fbm| <= max |perlin| and the range stays
 // that of perlin. octaves < 1 is treated as 1. Lipschitz constant fbm_lipschitz(...).
-MARCH_HD inline float fbm(const PerlinTable& t, glm::vec3 p, int octaves, float lacunarity,
-                          float gain) {
-    float sum = 0.0f, norm = 0.0f, amp = 1.0f, freq = 1.0f;
+template <Real3 V3>
+MARCH_HD inline scalar_of<V3> fbm(const PerlinTable& t, V3 p, int octaves, float lacunarity,
+                                  float gain) {
+    scalar_of<V3> sum = 0.0f;
+    float norm = 0.0f, amp = 1.0f, freq = 1.0f;
     for (int i = 0; i < (octaves < 1 ? 1 : octaves); ++i) {
         sum += amp * perlin(t, freq * p);
         norm += glm::abs(amp);
@@ -260,17 +272,21 @@ MARCH_HD inline float to_unit(float n) {
 // sinf/cosf). Error about 1e-7 (sampled maximum 9e-8 for |x| <= 10^4; noise_test.cpp
 // demands 2e-7 up to 1000), growing for much larger |x| as r inherits the rounding of k pi/2;
 // at most 1 in magnitude for every finite x. The same formula runs on CPU and GPU.
-MARCH_HD inline float noise_sin(float x) {
-    const float k = glm::floor(x * 0.636619772f + 0.5f); // round(x / (pi/2))
-    const float r =
-        ((x - k * 1.5703125f) - k * 4.837512969970703125e-4f) - k * 7.54978995489188216e-8f;
-    const float r2 = r * r;
-    const float s = r + r * r2 * (-1.66666546e-1f + r2 * (8.33216087e-3f + r2 * -1.95152959e-4f));
-    const float c = 1.0f - 0.5f * r2 +
-                    r2 * r2 * (4.16666457e-2f + r2 * (-1.38873163e-3f + r2 * 2.44331571e-5f));
+//
+// Generic: for a Dual argument the quadrant k comes from the value, and the gradient is the
+// derivative of the polynomial that gives the value (within 3.2e-7 of cos x for
+// |x| <= 1000, sampled; gradient_test.cpp demands 1e-6 up to 100).
+template <Real S>
+MARCH_HD inline S noise_sin(S x) {
+    const float k = glm::floor(math::value(x) * 0.636619772f + 0.5f); // round(x / (pi/2))
+    const S r = ((x - k * 1.5703125f) - k * 4.837512969970703125e-4f) - k * 7.54978995489188216e-8f;
+    const S r2 = r * r;
+    const S s = r + r * r2 * (-1.66666546e-1f + r2 * (8.33216087e-3f + r2 * -1.95152959e-4f));
+    const S c = 1.0f - 0.5f * r2 +
+                r2 * r2 * (4.16666457e-2f + r2 * (-1.38873163e-3f + r2 * 2.44331571e-5f));
     const float q = k - 4.0f * glm::floor(0.25f * k); // quadrant k mod 4, exact while |k| < 2^24
-    const float v = (q == 0.0f || q == 2.0f) ? s : c;
-    return glm::clamp((q >= 2.0f) ? -v : v, -1.0f, 1.0f);
+    const S v = (q == 0.0f || q == 2.0f) ? s : c;
+    return math::clamp((q >= 2.0f) ? -v : v, -1.0f, 1.0f);
 }
 
 // Parameters of Gardner's texture. n: number of sines per axis (clamped to 4..7); fx, fy:

@@ -6,18 +6,23 @@
 // set, hence a bound that sphere tracing may step by).
 #pragma once
 
+#include "marcher/dual.h"
 #include "marcher/hd.h"
 #include "marcher/noise.h"
 
 namespace marcher {
 
-// Sines go through noise.h's float-only noise_sin: the C library's and CUDA's sinf reduce large
+// Sines go through noise.h's noise_sin: the C library's and CUDA's sinf reduce large
 // arguments in double, and device code must stay in float.
+//
+// The SDFs are templates over the number type (marcher/dual.h), so the Dual instantiation
+// differentiates the very formula the float one evaluates, the Mandelbulb's iteration included.
 
 // The paper's perturbed sphere, |p| - r + c sin(phi + f x) sin(phi + f y) sin(phi + f z).
 // Its authors' code has phi = 0 and frequency f; the paper writes f = 1 and a phase phi.
-MARCH_HD inline float sdPerturbedSphere(glm::vec3 p, float r, float c, float f, float phi) {
-    return glm::length(p) - r +
+template <Real3 V3>
+MARCH_HD inline scalar_of<V3> sdPerturbedSphere(V3 p, float r, float c, float f, float phi) {
+    return math::length(p) - r +
            c * noise_sin(phi + f * p.x) * noise_sin(phi + f * p.y) * noise_sin(phi + f * p.z);
 }
 
@@ -30,9 +35,10 @@ MARCH_HD inline float perturbed_sphere_lipschitz(float c, float f) {
 }
 
 // Sphere displaced by Perlin fBm: |p| - r + a fbm(f p).
-MARCH_HD inline float sdPerlinSphere(const PerlinTable& table, glm::vec3 p, float r, float a,
-                                     float f, int octaves) {
-    return glm::length(p) - r + a * fbm(table, f * p, octaves, 2.0f, 0.5f);
+template <Real3 V3>
+MARCH_HD inline scalar_of<V3> sdPerlinSphere(const PerlinTable& table, V3 p, float r, float a,
+                                             float f, int octaves) {
+    return math::length(p) - r + a * fbm(table, f * p, octaves, 2.0f, 0.5f);
 }
 
 // Lipschitz constant of sdPerlinSphere: 1 + |a| f L_fbm, from noise.h's bound on fbm.
@@ -50,12 +56,12 @@ inline constexpr float kPerlinBound = 2.4494898f;
 // sphere |p| - (radius + reach), which needs no noise and steps farther. In between, both are
 // lower bounds and the larger is taken, capped by 2 reach - far so that the two regimes meet
 // continuously (max and min of 1-Lipschitz functions stay 1-Lipschitz).
-MARCH_HD inline float displaced_bound(float length_p, float radius, float reach, float v,
-                                      float inv_lipschitz) {
-    const float far = length_p - (radius + reach);
+template <Real S>
+MARCH_HD inline S displaced_bound(S length_p, float radius, float reach, S v, float inv_lipschitz) {
+    const S far = length_p - (radius + reach);
     if (far > reach) return far;
-    const float near = v * inv_lipschitz;
-    return far > 0.0f ? glm::min(glm::max(far, near), 2.0f * reach - far) : near;
+    const S near = v * inv_lipschitz;
+    return far > 0.0f ? math::min(math::max(far, near), 2.0f * reach - far) : near;
 }
 
 // The Mandelbulb of power n by the standard distance estimator 0.5 ln(r) r / dr, iterating
@@ -64,33 +70,35 @@ MARCH_HD inline float displaced_bound(float length_p, float radius, float reach,
 // (shared/DESIGN.md, errata). For orbits that stay bounded the same formula is kept (it is
 // negative where |z| ends below 1, as near the origin, and 0 at the origin itself). Not a
 // proven bound; marchlab sdfcheck measures it.
-MARCH_HD inline float sdMandelbulb(glm::vec3 p, float power, int iterations, float bailout) {
+template <Real3 V3>
+MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, float bailout) {
+    using S = scalar_of<V3>;
     // |z^n| = |z|^n, so for |c| > 2^(1/(n-1)) = r_set, |z^n + c| >= |c|^n - |c| > |c| and the
     // orbit escapes: the set lies in the ball of radius r_set. Far outside it the estimator
     // overshoots (0.5 ln(10) 10 = 11.5 at |p| = 10), so there the ball's distance is used.
     const float r_set = glm::pow(2.0f, 1.0f / (power - 1.0f));
-    const float lp = glm::length(p);
+    const S lp = math::length(p);
     if (lp > r_set + 0.5f) return lp - r_set;
-    glm::vec3 z = p;
-    float dr = 1.0f;
-    float r = glm::length(z);
+    V3 z = p;
+    S dr = 1.0f;
+    S r = math::length(z);
     for (int i = 0; i < iterations; ++i) {
         if (r > bailout) break;
         if (r == 0.0f) { // z^n = 0: the orbit restarts at p
-            z = p, r = glm::length(z), dr = 1.0f;
+            z = p, r = math::length(z), dr = 1.0f;
             continue;
         }
-        const float theta = glm::acos(glm::clamp(z.z / r, -1.0f, 1.0f)) * power;
-        const float phi = glm::atan(z.y, z.x) * power;
-        const float rn = glm::pow(r, power);
+        const S theta = math::acos(math::clamp(z.z / r, -1.0f, 1.0f)) * power;
+        const S phi = math::atan2(z.y, z.x) * power;
+        const S rn = math::pow(r, power);
         dr = power * (rn / r) * dr + 1.0f;
         constexpr float kHalfPi = 1.57079633f;
-        const float st = noise_sin(theta), ct = noise_sin(theta + kHalfPi);
-        const float sp = noise_sin(phi), cp = noise_sin(phi + kHalfPi);
-        z = rn * glm::vec3(st * cp, st * sp, ct) + p;
-        r = glm::length(z);
+        const S st = noise_sin(theta), ct = noise_sin(theta + kHalfPi);
+        const S sp = noise_sin(phi), cp = noise_sin(phi + kHalfPi);
+        z = rn * V3(st * cp, st * sp, ct) + p;
+        r = math::length(z);
     }
-    return r > 0.0f ? 0.5f * glm::log(r) * r / dr : 0.0f;
+    return r > 0.0f ? 0.5f * math::log(r) * r / dr : S(0.0f);
 }
 
 } // namespace marcher
