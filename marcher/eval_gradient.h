@@ -1,0 +1,72 @@
+// The scene's signed distance and its exact gradient in one evaluation of the postfix program
+// (forward-mode automatic differentiation, marcher/dual.h). For normals and Newton-type hit
+// refinement: one call per hit, scalar, host and device; the CPU's batched interpreter
+// (eval_batch.h) stays float-only.
+//
+// The interpreter is evaluate()'s (eval.h), instruction for instruction: the same dispatch,
+// the same stack, the same eval_local and combine_op, instantiated for Dual. Comparisons of
+// Duals compare values, so every branch, every hard min / max and every Bound skip goes the
+// way evaluate() goes: d and leaf equal evaluate(prog, p) bit for bit, and grad is the
+// gradient of the branch taken (at a kink of a hard combinator, the chosen operand's; a
+// skipped subtree is kFarAway with gradient zero, as it is a constant there).
+//
+// Leaf frames. A leaf computes s * f(q) with q = to_local (p - t), to_local = R^T / s
+// (similarity.h), so d_world = s f and grad_world = to_local^T grad_q(s f) = R grad f. The
+// Dual leaf is seeded at q itself (the float q that evaluate() computes, so the value is the
+// same), differentiated with respect to q, and its gradient is mapped to the world by that
+// transpose; a translate_only leaf needs no map. The leaf's own factors (inv_lipschitz, the
+// scale) are eval_local's, applied to the Dual.
+#pragma once
+
+#include "marcher/dual.h"
+#include "marcher/eval.h"
+
+namespace marcher {
+
+struct GradSample {
+    float d;        // evaluate(prog, p).d, bit for bit
+    glm::vec3 grad; // the gradient of d with respect to p (zero where there are no surfaces)
+    int leaf;       // evaluate(prog, p).leaf
+};
+
+// A stack entry of the gradient interpreter: combine_op works on it as on Sample.
+struct DualSample {
+    Dual d;
+    int leaf;
+};
+
+// One leaf at a world-space point: its distance and the gradient in world space.
+template <Op op>
+MARCH_HD inline Dual eval_primitive_with_gradient(const Program& prog, const Instr& in,
+                                                  glm::vec3 world) {
+    const Dual d = eval_local<op>(prog, in, dual_variable(to_leaf_frame(in, world)));
+    // v * M is transpose(M) * v.
+    return {d.v, in.translate_only ? d.g : d.g * in.xf.to_local};
+}
+
+MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3 p) {
+    DualSample stack[kMaxStack];
+    int sp = 0;
+    for (int i = 0; i < prog.count; ++i) {
+        const Instr& in = prog.code[i];
+        if (in.op == Op::Bound) {
+            if (bound_skips(bound_distance(in, p), stack[sp - 1].d.v)) {
+                stack[sp++] = DualSample{Dual(kFarAway), -1};
+                i += in.skip;
+            }
+            continue;
+        }
+        dispatch(in.op, [&]<Op op>() {
+            if constexpr (is_leaf(op)) {
+                stack[sp++] = DualSample{eval_primitive_with_gradient<op>(prog, in, p), i};
+            } else if constexpr (is_combinator(op)) {
+                --sp;
+                stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
+            }
+        });
+    }
+    if (sp == 0) return {kFarAway, glm::vec3(0.0f), -1};
+    return {stack[0].d.v, stack[0].d.g, stack[0].leaf};
+}
+
+} // namespace marcher
