@@ -23,6 +23,12 @@ struct Figure {
     const char* id;
     const char* scene;
     const char* caption;
+    // The pixel-footprint lambda (MarchParams::footprint) the figure is rendered with unless
+    // --footprint is given; 0 keeps the threshold fixed. Sub-pixel detail (the displaced
+    // spheres' noise, the Mandelbulb's dust) is resolved differently by every sample at a
+    // fixed eps, which makes a few-spp figure grainy; the lambdas are the least-error choice of
+    // experiments/figures/footprint_study.sh (results/figures/footprint.md).
+    float footprint = 0.0f;
 };
 
 // The paper's figures that come from its renderer (2 and 3 are diagrams, 10 a GPU diagram).
@@ -33,9 +39,21 @@ const Figure kFigures[] = {
     {"fig5", "csg.json", "Figure 5: union, intersection, difference"},
     {"fig6", "smooth.json", "Figure 6: smooth union with k = 0, 0.2, 0.6, 0.9"},
     {"fig7", "clouds.json", "Figure 7: surface-mapped and depth-marched Gardner and Perlin clouds"},
-    {"fig8", "displacement.json", "Figure 8: diffuse perturbed and Perlin spheres"},
-    {"fig9", "mandelbulb.json", "Figure 9: Mandelbulbs at different view angles"},
+    {"fig8", "displacement.json", "Figure 8: diffuse perturbed and Perlin spheres", 0.0f},
+    {"fig9", "mandelbulb.json", "Figure 9: Mandelbulbs at different view angles", 0.0f},
 };
+
+// Which figures take a footprint by default, for the README ("fig9 lambda 2" or "none").
+std::string footprint_note() {
+    std::string n;
+    for (const Figure& f : kFigures) {
+        if (f.footprint <= 0.0f) continue;
+        char one[64];
+        std::snprintf(one, sizeof one, "%s%s lambda %g", n.empty() ? "" : ", ", f.id, f.footprint);
+        n += one;
+    }
+    return n.empty() ? "none" : n;
+}
 
 // How the README describes the render settings.
 std::string size_note(const cli::ImageOptions& o) {
@@ -89,8 +107,14 @@ void run_figures(FiguresArgs a, const Invocation& inv) {
        << "; CPU marcher, " << a.march.preset << " preset).\n\n"
        << "- build: `" << run_info::build_json().dump() << "`\n"
        << "- host: " << run_info::host_description() << "\n"
-       << "- march parameters: `" << run_info::to_json(preset.march).dump() << "`\n"
-       << "- compile options: `" << run_info::to_json(preset.compile).dump() << "`\n\n";
+       << "- march parameters: `" << run_info::to_json(preset.march).dump() << "`"
+       << (a.march.footprint ? "" : ", footprint per figure as below") << "\n"
+       << "- compile options: `" << run_info::to_json(preset.compile).dump() << "`\n\n"
+       << "Pixel-footprint detail (`--footprint`) by default: " << footprint_note()
+       << "; a `--footprint` given on the command line applies to every figure. How it compares "
+          "with the fixed threshold on Figures 8 and 9, against 256-spp references, is in "
+          "[footprint.md](footprint.md), made by `bash experiments/figures/footprint_study.sh "
+          "build 256` (minutes; not run by experiments/main.sh).\n\n";
     for (size_t i = 0; i < std::size(kFigures); ++i) {
         const Figure& f = kFigures[i];
         const scene::Scene& s = scenes[i];
@@ -101,6 +125,7 @@ void run_figures(FiguresArgs a, const Invocation& inv) {
         print_scene_warnings(render::scene_warnings(s, image, render::check_options(req)));
         req.compile = preset.compile;
         req.march = preset.march;
+        if (!a.march.footprint) req.march.footprint = f.footprint;
         req.threads = a.threads;
         render::Outcome r;
         try {
@@ -109,17 +134,32 @@ void run_figures(FiguresArgs a, const Invocation& inv) {
             throw CommandError(e.what());
         }
         const std::string png = std::string(f.id) + ".png";
+        const nlohmann::json params = {
+            {"scene", path},
+            {"width", image.width},
+            {"height", image.height},
+            {"spp", image.spp},
+            {"seed", image.seed},
+            {"preset", a.march.preset},
+            {"march", run_info::to_json(req.march)},
+            {"compile", run_info::to_json(r.compiled.value_or(req.compile))}};
         try {
             image::write_image(r.image, a.out + "/" + png,
                                {{"Software", "marchlab " MARCHLAB_VERSION},
                                 {"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
-                                {"marchlab:scene", path}});
+                                {"marchlab:build", run_info::build_json().dump()},
+                                {"marchlab:scene", path},
+                                {"marchlab:parameters", params.dump()}});
         } catch (const image::ImageError& e) {
             throw CommandError(e.what());
         }
-        char stats[160];
-        std::snprintf(stats, sizeof stats, "%dx%d, %d spp, %.2f s, %.1f steps/ray", image.width,
-                      image.height, image.spp, r.seconds, r.mean_steps);
+        char lod[96] = "fixed eps";
+        if (req.march.footprint > 0.0f)
+            std::snprintf(lod, sizeof lod, "footprint lambda %g%s", req.march.footprint,
+                          a.march.footprint ? " (--footprint)" : " (this figure's default)");
+        char stats[256];
+        std::snprintf(stats, sizeof stats, "%dx%d, %d spp, %s, %.2f s, %.1f steps/ray", image.width,
+                      image.height, image.spp, lod, r.seconds, r.mean_steps);
         if (!a.quiet) std::printf("%s: %s (%s)\n", f.id, path.c_str(), stats);
         md << "## " << f.caption << "\n\n![" << f.id << "](" << png << ")\n\n`" << path
            << "`: " << stats << "\n\n";
@@ -137,7 +177,9 @@ void run_figures(FiguresArgs a, const Invocation& inv) {
 void add_figures_command(CLI::App& app, const Invocation& inv) {
     auto args = std::make_shared<FiguresArgs>();
     CLI::App* cmd = app.add_subcommand(
-        "figures", "Regenerate the paper's Figures 1 and 4-9 as PNG, with a README of captions");
+        "figures",
+        "Regenerate the paper's Figures 1 and 4-9 as PNG, with a README of captions (which "
+        "says the pixel footprint each figure takes by default, unless --footprint is given)");
     cmd->add_option("--out", args->out, "Output directory (default: marchlab-out/figures)");
     cmd->add_option("--scenes", args->scenes,
                     "Directory of the paper's scene files (default: the shipped scenes/)");
