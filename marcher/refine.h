@@ -77,7 +77,10 @@ MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp
             next = lo + d_lo;
             n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
         }
-        if (next == t) break; // no float between: converged
+        if (next == t) { // the step rounds to nothing: converged, from outside or in the bracket
+            if (!have_hi) best = {t, s, true};
+            break;
+        }
         t = next, s = n;
         if (s.d > 0.0f) {
             lo = t, d_lo = s.d;
@@ -87,7 +90,7 @@ MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp
         if (have_hi && glm::abs(s.d) <= glm::abs(best.at.d)) best = {t, s, true};
         if (!have_hi && i >= 4) break; // no crossing in reach: a grazing ray
     }
-    best.refined = have_hi || best.at.d == 0.0f;
+    if (have_hi || best.at.d == 0.0f) best.refined = true;
     return best;
 }
 

@@ -61,16 +61,22 @@ TEST_CASE("refined sphere hits lie at the analytic depth to float precision", "[
         CAPTURE(d.x, d.y, d.z, t_true, tr.t, cos_theta);
         REQUIRE(tr.hit);
         ++hits;
-        // The float evaluation of |p - c| - r is exact to ~1 ulp of |p - c|; along the ray
-        // that is 1 / cos theta of it. Refinement must reach that; the march alone stops up to
-        // eps / cos theta short.
+        // The float point o + t d and |p - c| - r each round by about an ulp of t, a few in
+        // all: the zero the SDF has in float lies within those of the true one, and along the
+        // ray that is 1 / cos theta of it. Refinement must reach that (8 ulps; the worst seen
+        // is 5.6); the march alone stops up to eps / cos theta short.
         const double err = std::abs(double(tr.t) - t_true) / ulp(t_true) * cos_theta;
-        CHECK(err <= 4.0);
+        CHECK(err <= 8.0);
         worst_ulps = std::max(worst_ulps, err);
         worst_plain = std::max(worst_plain, std::abs(double(tp.t) - t_true));
+        // The normal is the exact gradient at the point reported: the sphere's radial direction
+        // there, to float rounding (1e-5 degrees is 1.7e-7 rad). atan2 of |cross| and dot:
+        // acos would turn the float normal's length error (~6e-8) into 0.02 degrees.
+        const glm::dvec3 p = glm::dvec3(ray.origin) + double(tr.t) * glm::dvec3(ray.dir);
+        const glm::dvec3 n = glm::normalize(glm::dvec3(tr.normal)), n_at = glm::normalize(p - c);
         const double deg =
-            glm::degrees(std::acos(std::min(1.0, glm::dot(glm::dvec3(tr.normal), n_true))));
-        CHECK(deg < 2e-4);
+            glm::degrees(std::atan2(glm::length(glm::cross(n, n_at)), glm::dot(n, n_at)));
+        CHECK(deg < 1e-5);
         worst_deg = std::max(worst_deg, deg);
     }
     CHECK(hits > 500);
