@@ -79,7 +79,8 @@ template <class S>
 using vec2_of = std::conditional_t<std::same_as<S, Dual>, DualVec2, glm::vec2>;
 
 // ---------------------------------------------------------------------------------------------
-// Dual arithmetic (value first, then the product and quotient rules)
+// Dual arithmetic (value first, then the product and quotient rules). A mirrored operand
+// order calls the other: float + and * commute exactly, so the value is the same.
 
 MARCH_HD inline Dual operator-(Dual a) {
     return {-a.v, -a.g};
@@ -91,7 +92,7 @@ MARCH_HD inline Dual operator+(Dual a, float b) {
     return {a.v + b, a.g};
 }
 MARCH_HD inline Dual operator+(float a, Dual b) {
-    return {a + b.v, b.g};
+    return b + a;
 }
 MARCH_HD inline Dual operator-(Dual a, Dual b) {
     return {a.v - b.v, a.g - b.g};
@@ -109,7 +110,7 @@ MARCH_HD inline Dual operator*(Dual a, float b) {
     return {a.v * b, a.g * b};
 }
 MARCH_HD inline Dual operator*(float a, Dual b) {
-    return {a * b.v, a * b.g};
+    return b * a;
 }
 MARCH_HD inline Dual operator/(Dual a, Dual b) {
     const float v = a.v / b.v;
@@ -168,7 +169,7 @@ MARCH_HD inline DualVec3 operator+(DualVec3 a, glm::vec3 b) {
     return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
 MARCH_HD inline DualVec3 operator+(glm::vec3 a, DualVec3 b) {
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
+    return b + a;
 }
 MARCH_HD inline DualVec3 operator-(DualVec3 a, DualVec3 b) {
     return {a.x - b.x, a.y - b.y, a.z - b.z};
@@ -183,13 +184,13 @@ MARCH_HD inline DualVec3 operator*(DualVec3 a, float s) {
     return {a.x * s, a.y * s, a.z * s};
 }
 MARCH_HD inline DualVec3 operator*(float s, DualVec3 a) {
-    return {s * a.x, s * a.y, s * a.z};
+    return a * s;
 }
 MARCH_HD inline DualVec3 operator*(DualVec3 a, Dual s) {
     return {a.x * s, a.y * s, a.z * s};
 }
 MARCH_HD inline DualVec3 operator*(Dual s, DualVec3 a) {
-    return {s * a.x, s * a.y, s * a.z};
+    return a * s;
 }
 MARCH_HD inline DualVec3 operator*(Dual s, glm::vec3 a) {
     return {s * a.x, s * a.y, s * a.z};
@@ -214,7 +215,7 @@ MARCH_HD inline DualVec2 operator*(DualVec2 a, float s) {
     return {a.x * s, a.y * s};
 }
 MARCH_HD inline DualVec2 operator*(float s, DualVec2 a) {
-    return {s * a.x, s * a.y};
+    return a * s;
 }
 MARCH_HD inline DualVec2 operator*(Dual s, glm::vec2 a) {
     return {s * a.x, s * a.y};
@@ -380,7 +381,7 @@ MARCH_HD inline Dual dot(DualVec3 a, glm::vec3 b) {
     return {glm::dot(value(a), b), a.x.g * b.x + a.y.g * b.y + a.z.g * b.z};
 }
 MARCH_HD inline Dual dot(glm::vec3 a, DualVec3 b) {
-    return {glm::dot(a, value(b)), a.x * b.x.g + a.y * b.y.g + a.z * b.z.g};
+    return dot(b, a);
 }
 MARCH_HD inline Dual dot(DualVec3 a, DualVec3 b) {
     return {glm::dot(value(a), value(b)), a.x.g * b.x.v + a.x.v * b.x.g +
