@@ -62,7 +62,7 @@ struct Instr {
     std::int16_t surface = -1;   // leaves: index of the top-level surface it belongs to
     std::int16_t skip = 0;       // Bound: length of the guarded subtree
     glm::vec4 param{0.0f};
-    Similarity xf;              // leaves: world to local
+    Similarity xf; // leaves: world to local
     // leaves: 1 / L of the local function (displaced spheres), or the step factor of an
     // estimate that is not a proven bound (the Mandelbulb)
     float inv_lipschitz = 1.0f;
