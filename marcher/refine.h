@@ -2,18 +2,21 @@
 // to the SDF's zero along the ray, to float precision, by safeguarded Newton steps on the
 // directional derivative of the exact gradient (eval_gradient.h).
 //
-// The march stops outside (d > 0, no minimum step), so the zero lies ahead. Going forward from
-// an outside point a (d_a > 0) to a Newton estimate b, the ball of radius d_a around a holds no
-// surface, nor does the ball of radius |d_b| around b but at its boundary; the gap between
-// them, (b - a) - d_a - |d_b|, is what no evaluation has verified. A step whose gap exceeds
-// kRefineReach eps(t) is replaced by the plain sphere-tracing step d_a, which cannot pass a
-// surface; so the refined point is either the march's own surface or a crossing within
-// kRefineReach eps of it along a ray that has come within eps of a surface. On a smooth surface
-// met at incidence cos theta the Newton gap is d (1 / cos theta - 1) < 19 eps down to
-// cos theta = 0.05, so such hits refine in one or two steps; a ray grazing a surface it never
-// enters (a near miss the march counts as a hit) finds no crossing and keeps the march's t.
-// Once a sign change brackets the zero, Newton steps that leave the bracket are replaced by
-// bisection, so the iteration converges, quadratically where the surface is smooth.
+// Where the zero may be sought. The march stops outside (d > 0, no minimum step), so the zero
+// lies ahead: on a surface met at incidence cos theta = -grad . dir, d / cos theta ahead. The
+// search is confined to a window of kRefineWindow eps(t) / cos theta beyond the hit (cos theta
+// taken no smaller than kMinIncidence): as far along the ray as the march's own tolerance
+// reaches, where what lies closer to the surface than eps could not be told apart from it by
+// the march either. Within it, Newton steps forward from the last point known outside, never
+// shorter than the plain sphere-tracing step d (which cannot pass a surface), until one lands
+// inside: the sign change brackets the zero. A ray that leaves the window still outside (one
+// grazing a surface it never enters, a near miss that the march counts as a hit) keeps the
+// march's t, so refinement can never carry a hit on to a surface behind. Inside the bracket,
+// Newton steps that leave it are replaced by bisection, so the iteration converges,
+// quadratically where the surface is smooth.
+//
+// A hit the march found inside (d <= 0: the paper preset's minimum step, or an estimate such as
+// the Mandelbulb's) is bracketed by the last point before it that was outside.
 #pragma once
 
 #include "marcher/eval_gradient.h"
@@ -23,22 +26,44 @@ namespace marcher {
 struct RefinedHit {
     float t;
     GradSample at; // the SDF, its gradient and the leaf at t
-    bool refined;  // a zero crossing was bracketed and converged on
+    bool refined;  // converged on a zero crossing (else t is the march's)
 };
 
-// The longest unverified gap a forward step may leave, in units of the march's eps(t).
-inline constexpr float kRefineReach = 32.0f;
-
-// Most gradient evaluations one refinement spends: a few to bracket, then Newton converges in
-// two or three on smooth surfaces; bisection fallbacks need at most ~24 to reach float
-// precision, which only kinks of the SDF along the ray ask for.
-inline constexpr int kMaxRefineSteps = 32;
+// The window beyond the hit, in units of eps(t) / cos theta: twice the farthest the zero of a
+// plane can lie.
+inline constexpr float kRefineWindow = 2.0f;
+// The smallest incidence cosine the window is sized for: beyond 1 / 1024 (0.056 degrees from
+// grazing) the window stops growing, at 2048 eps.
+inline constexpr float kMinIncidence = 1.0f / 1024.0f;
+// Most gradient evaluations of each phase: Newton reaches a plane's zero in one or two steps
+// and a smooth surface's in three or four; bisection, which only kinks of the SDF along the ray
+// call for, reaches float precision in about 24.
+inline constexpr int kMaxForwardSteps = 8;
+inline constexpr int kMaxBracketSteps = 32;
 
 namespace detail {
 
-// The spacing of floats near t: the bracket is converged once it is this narrow.
+// The spacing of floats near t, about: a bracket this narrow has converged.
 MARCH_HD inline float float_spacing(float t) {
     return glm::max(glm::abs(t), 1e-30f) * 1.2e-7f;
+}
+
+// Safeguarded Newton in [lo, hi] (outside at lo, inside at hi), from the evaluation s at t,
+// one of the two; `best` holds the smaller |d| of the two ends.
+MARCH_HD inline RefinedHit bracketed_zero(const Program& prog, const Ray& ray, float lo, float hi,
+                                          float t, GradSample s, RefinedHit best) {
+    for (int i = 0; i < kMaxBracketSteps && s.d != 0.0f; ++i) {
+        if (hi - lo <= float_spacing(hi)) break;
+        const float slope = glm::dot(s.grad, ray.dir);
+        const float newton = slope != 0.0f ? t - s.d / slope : lo;
+        const float next = newton > lo && newton < hi ? newton : 0.5f * (lo + hi);
+        if (next == t) break;
+        t = next;
+        s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
+        (s.d > 0.0f ? lo : hi) = t;
+        if (glm::abs(s.d) <= glm::abs(best.at.d)) best = {t, s, true};
+    }
+    return best;
 }
 
 } // namespace detail
@@ -46,52 +71,34 @@ MARCH_HD inline float float_spacing(float t) {
 // h: the march's hit (h.hit true) under mp. Returns the refined t and the evaluation there.
 MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
                                       const Hit& h) {
-    const float reach = kRefineReach * mp.eps_at(h.t);
     float t = h.t;
     GradSample s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
-    // The bracket: lo outside (d > 0), hi inside (d <= 0) once one is found.
-    float lo = h.t_out, d_lo = h.d_out;
-    bool have_lo = d_lo > 0.0f && lo < t, have_hi = false;
-    float hi = t;
-    if (s.d > 0.0f)
-        lo = t, d_lo = s.d, have_lo = true;
-    else
-        hi = t, have_hi = true;
-    if (!have_lo) return {t, s, s.d == 0.0f}; // inside at the first evaluation: nothing to bracket
-
-    RefinedHit best{t, s, s.d == 0.0f};
-    for (int i = 0; i < kMaxRefineSteps && s.d != 0.0f; ++i) {
+    const RefinedHit keep{t, s, s.d == 0.0f};
+    if (s.d == 0.0f) return keep;
+    if (s.d < 0.0f) { // found inside: the bracket is [the last point outside, the hit]
+        if (!(h.d_out > 0.0f && h.t_out < t)) return keep;
+        const GradSample out = evaluate_with_gradient(prog, ray.origin + h.t_out * ray.dir);
+        const RefinedHit best =
+            glm::abs(out.d) < -s.d ? RefinedHit{h.t_out, out, true} : RefinedHit{t, s, true};
+        return detail::bracketed_zero(prog, ray, h.t_out, t, t, s, best);
+    }
+    const float incidence = glm::max(-glm::dot(s.grad, ray.dir), kMinIncidence);
+    const float end = t + kRefineWindow * mp.eps_at(t) / incidence;
+    for (int i = 0; i < kMaxForwardSteps; ++i) {
         const float slope = glm::dot(s.grad, ray.dir);
-        const float newton = slope != 0.0f ? t - s.d / slope : INFINITY;
-        float next;
-        if (have_hi) {
-            if (hi - lo <= detail::float_spacing(hi)) break;
-            next = newton > lo && newton < hi ? newton : 0.5f * (lo + hi);
-        } else {
-            // forward from the outside point lo = t: Newton, never shorter than the safe step
-            next = newton > t ? glm::max(newton, t + s.d) : t + s.d;
-        }
-        GradSample n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
-        if (!have_hi && (next - lo) - d_lo - glm::abs(n.d) > reach) {
-            // too long a stretch unverified: a surface could hide there; step safely
-            next = lo + d_lo;
-            n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
-        }
-        if (next == t) { // the step rounds to nothing: converged, from outside or in the bracket
-            if (!have_hi) best = {t, s, true};
-            break;
+        const float newton = slope < 0.0f ? t - s.d / slope : end;
+        const float next = glm::min(glm::max(newton, t + s.d), end);
+        if (next <= t) return {t, s, true}; // the step rounds to nothing: converged from outside
+        const GradSample n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
+        if (n.d <= 0.0f) {
+            const RefinedHit best =
+                glm::abs(s.d) < -n.d ? RefinedHit{t, s, true} : RefinedHit{next, n, true};
+            return detail::bracketed_zero(prog, ray, t, next, next, n, best);
         }
         t = next, s = n;
-        if (s.d > 0.0f) {
-            lo = t, d_lo = s.d;
-        } else {
-            hi = t, have_hi = true;
-        }
-        if (have_hi && glm::abs(s.d) <= glm::abs(best.at.d)) best = {t, s, true};
-        if (!have_hi && i >= 4) break; // no crossing in reach: a grazing ray
+        if (t >= end) break; // left the window outside: no crossing within the march's reach
     }
-    if (have_hi || best.at.d == 0.0f) best.refined = true;
-    return best;
+    return keep;
 }
 
 } // namespace marcher
