@@ -43,6 +43,7 @@ analytic="scenes/spheres.json scenes/primitives.json scenes/csg.json scenes/boxe
   --floors
 ./build/marchlab validate $analytic --width 512 --height 512 --preset paper --out results/validation/paper
 bash experiments/validate/epsilon_sweep.sh build 256
+bash experiments/validate/mandelbulb_step_factor.sh build
 # The same scenes against POV-Ray's own trace() distances and shading (reference/povray/), and
 # all four renderers pairwise, Blender's meshes judged by their tessellation bound
 # (reference/blender/); then POV-Ray's isosurfaces where no exact form exists.

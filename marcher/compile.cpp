@@ -9,6 +9,19 @@
 namespace marcher {
 namespace {
 
+// Leaves whose value is a distance estimate rather than a proven bound, with the step factor
+// that makes marching them independent of the accelerations: halving it again moves no hit
+// (results/validation/mandelbulb_step_factor.md, experiments/validate/mandelbulb_step_factor.sh).
+// 0 for a bound. A new estimate leaf is one more case here.
+float estimate_step_factor(Op op) {
+    switch (op) {
+    case Op::Mandelbulb:
+        return 0.5f;
+    default:
+        return 0.0f;
+    }
+}
+
 bool is_hard_union(const scene::Csg& c) {
     return c.op == scene::CsgOp::Union && !(c.smooth && c.k > 0.0f);
 }
@@ -55,6 +68,9 @@ public:
         in.xf.to_local = glm::transpose(xf.r) * (1.0f / xf.s);
         in.translate_only = xf.s == 1.0f && xf.r == glm::mat3(1.0f);
         std::visit([&](const auto& shape) { leaf(in, shape); }, n.shape);
+        // Over-relaxation's overlap test is only sound for bounds (march.h).
+        if (const float k = estimate_step_factor(in.op); k > 0.0f)
+            in.inv_lipschitz = k, prog_.relaxable = false;
         grow(+1, n);
     }
 
@@ -173,7 +189,7 @@ Material convert(const scene::Material& m) {
 }
 
 void code(Program& prog, const scene::Scene& scene, bool bounds) {
-    prog.count = 0, prog.stack_depth = 0;
+    prog.count = 0, prog.stack_depth = 0, prog.relaxable = true;
     Emitter emit(prog, scene.source, bounds);
     for (size_t i = 0; i < scene.surfaces.size(); ++i) {
         emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);

@@ -3,10 +3,13 @@
 #include "experiments/sdfcheck/format.h"
 #include "experiments/sdfcheck/mesh_distance.h"
 #include "experiments/sdfcheck/zero_set_distance.h"
+#include "marcher/compile.h"
 #include "marcher/csg.h"
+#include "marcher/eval.h"
 #include "marcher/sdf.h"
 #include "marcher/sdf_procedural.h"
 #include "reference/embree/solid.h"
+#include "scenes/loader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -113,6 +116,20 @@ Case mesh_case(std::string name, std::string params, const scene::Shape& shape,
     c.lo = lo - shell, c.hi = hi + shell;
     c.truth_error = 1e-12;
     return c;
+}
+
+// One surface compiled as a scene of its own, without bounds or clipping: its leaf exactly as
+// the marcher evaluates it, with the factor compile() gives it (returned in inv_lipschitz).
+std::shared_ptr<const marcher::Program> compile_surface(const std::string& surface,
+                                                        float& inv_lipschitz) {
+    const std::string text =
+        R"({"camera": {"lookfrom": [0, 0, 5], "lookat": [0, 0, 0], "vfov": 40}, "image": {"width": 8, "height": 8},
+            "materials": {"m": {"type": "flat", "color": [1, 1, 1]}}, "surfaces": [)" +
+        surface + "]}";
+    std::shared_ptr<const marcher::Program> prog =
+        marcher::compile(scene::parse_scene(text, "sdfcheck"), {.bounds = false, .clip = false});
+    inv_lipschitz = prog->code[0].inv_lipschitz;
+    return prog;
 }
 
 } // namespace
@@ -261,6 +278,70 @@ Case perturbed_sphere_case(const Options& o) {
         kZeroSetH);
     cs.truth = [zs](dvec3 p) { return (*zs)(p); };
     cs.shell_distance = [=](dvec3 p) { return glm::length(p) - double(r); };
+    return cs;
+}
+
+Case perlin_sphere_case(const Options& o) {
+    // scenes/displacement.json's Perlin sphere scaled by 0.6 (to the other cases' size).
+    constexpr float r = 0.6f, a = 0.09f, f = 5.0f;
+    constexpr int octaves = 4;
+    Case cs;
+    cs.name = "Perlin sphere / L (compiled leaf)";
+    cs.parameters = fmt("radius = %g, amplitude = %g", r, a) +
+                    fmt(", frequency = %g, octaves = %d, noise seed 0", f, octaves);
+    float inv_l = 0.0f;
+    const auto prog = compile_surface(
+        fmt(R"({"type": "perlin_sphere", "radius": %g, "amplitude": %g, "frequency": %g, )", r, a,
+            f) +
+            fmt(R"("octaves": %d, "material": "m"})", octaves),
+        inv_l);
+    cs.parameters += fmt(", 1/L = %.4g", inv_l);
+    cs.truth_method =
+        fmt("numeric distance to the zero set of the raw displaced function (ZeroSetDistance, "
+            "grid h = %g); shell points taken about the undisplaced sphere",
+            kZeroSetH);
+    cs.documented = Claim::Bound;
+    cs.sdf = [prog](vec3 p) { return marcher::evaluate(*prog, p).d; };
+    const double reach = r + a * marcher::kPerlinBound + o.shell + 0.05;
+    cs.lo = dvec3(-reach), cs.hi = dvec3(reach);
+    auto zs = std::make_shared<ZeroSetDistance>(
+        [prog](vec3 p) { return marcher::sdPerlinSphere(prog->noise, p, r, a, f, octaves); }, cs.lo,
+        cs.hi, kZeroSetH);
+    cs.truth = [zs](dvec3 p) { return (*zs)(p); };
+    cs.shell_distance = [=](dvec3 p) { return glm::length(p) - double(r); };
+    return cs;
+}
+
+Case mandelbulb_case(const Options& o) {
+    // scenes/mandelbulb.json's bulb.
+    constexpr float power = 8.0f, bailout = 2.0f;
+    constexpr int iterations = 10;
+    Case cs;
+    cs.name = "Mandelbulb x step factor (compiled leaf)";
+    float k = 0.0f;
+    const auto prog = compile_surface(
+        fmt(R"({"type": "mandelbulb", "power": %g, "iterations": %d, "bailout": %g, )", power,
+            iterations, bailout) +
+            R"("material": "m"})",
+        k);
+    cs.parameters = fmt("power = %g, iterations = %d, ", power, iterations) +
+                    fmt("bailout = %g, step factor = %g", bailout, k);
+    cs.truth_method =
+        fmt("numeric distance to the zero set of the raw estimator (ZeroSetDistance, grid h = "
+            "%g: parts of the zero set thinner than that may be missed, which over-states the "
+            "truth); shell points taken about the estimator's own values",
+            kZeroSetH);
+    cs.documented = Claim::None;
+    // Each query polishes its result over a rough zero set (~0.1 s): 1 in 50 points.
+    cs.sample_share = 0.02;
+    cs.sdf = [prog](vec3 p) { return marcher::evaluate(*prog, p).d; };
+    auto raw = [](vec3 p) { return marcher::sdMandelbulb(p, power, iterations, bailout); };
+    const double r_set = std::pow(2.0, 1.0 / (double(power) - 1.0));
+    cs.lo = dvec3(-(r_set + o.shell + 0.05)), cs.hi = dvec3(r_set + o.shell + 0.05);
+    // The seeds' grid need only cover the zero set, which lies in the ball of radius r_set.
+    auto zs = std::make_shared<ZeroSetDistance>(raw, dvec3(-r_set), dvec3(r_set), kZeroSetH);
+    cs.truth = [zs](dvec3 p) { return (*zs)(p); };
+    cs.shell_distance = [raw](dvec3 p) { return double(raw(vec3(p))); };
     return cs;
 }
 

@@ -1,6 +1,7 @@
 // The cases run_all checks: every primitive of marcher/sdf.h, every operator of marcher/csg.h
-// on one box and one sphere, the perturbed sphere's compiled leaf, and the paper's prism
-// formula, each with the truth that fits it (sdfcheck.h lists which).
+// on one box and one sphere, the procedural leaves of marcher/sdf_procedural.h as compiled
+// (perturbed sphere, Perlin sphere, Mandelbulb), and the paper's prism formula, each with the
+// truth that fits it (sdfcheck.h lists which).
 #pragma once
 
 #include "experiments/sdfcheck/csg_distance.h"
@@ -28,6 +29,15 @@ Case smooth_csg_case(CsgOp op, const Options& o);
 // The perturbed sphere as the marcher evaluates it (its raw value divided by the Lipschitz
 // bound, the bounding sphere far away) against the distance to the raw function's zero set.
 Case perturbed_sphere_case(const Options& o);
+
+// The Perlin-displaced sphere as compile() emits it (raw value divided by the Lipschitz bound,
+// the bounding sphere far away), against the distance to the raw function's zero set.
+Case perlin_sphere_case(const Options& o);
+
+// The Mandelbulb as compile() emits it (the distance estimator times its step factor) against
+// the distance to the estimator's own zero set. Documented Claim::None: an estimate, not a
+// bound; the row reports how far from a bound it is (Result's ratio quantiles), never failing.
+Case mandelbulb_case(const Options& o);
 
 // The paper's triangular-prism formula (2.2.3) with its centre at and off the origin, and
 // Inigo Quilez's bound it came from; documented Claim::None (reported, never failing).

@@ -32,8 +32,8 @@ std::string to_markdown(const std::vector<Result>& results, const Provenance& p)
     auto ratio = [](double v) { return std::isnan(v) ? std::string("-") : fmt("%.6f", v); };
     md += "| function | documented | verdict | matches | samples (out/in) | max over-estimate "
           "| max over-estimate (rel) | max \\|error\\| (rel) | mean SDF/true outside | mean "
-          "SDF/true inside | sign errors | truth error |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "SDF/true inside | sign errors | truth error | time (s) |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : results) {
         md += "| `" + r.name + "` | " + to_string(r.documented) + " | " + to_string(r.verdict) +
               " | " +
@@ -43,7 +43,20 @@ std::string to_markdown(const std::vector<Result>& results, const Provenance& p)
               fmt(" | %d (%d/%d)", r.samples, r.outside, r.inside) +
               fmt(" | %.3g | %.3g | %.3g", r.max_over_abs, r.max_over_rel, r.max_err_rel) + " | " +
               ratio(r.mean_ratio) + " | " + ratio(r.mean_ratio_inside) +
-              fmt(" | %d | %.1e |\n", r.sign_errors, r.truth_error);
+              fmt(" | %d | %.1e | %.2f |\n", r.sign_errors, r.truth_error, r.seconds);
+    }
+    md += "\n## SDF / true distance\n\nOver the points with |true| >= " + fmt("%g", o.ratio_min) +
+          ", inside and outside, for every function that is not exact: a bound has every "
+          "ratio <= 1 (to the tolerance); the share above is that of the points where the "
+          "function over-estimates beyond the tolerance, where sphere tracing by it can step "
+          "through the surface.\n\n";
+    md += "| function | 1st percentile | median | 99th percentile | max | share > 1 |\n";
+    md += "|---|---|---|---|---|---|\n";
+    for (const auto& r : results) {
+        if (r.verdict == Verdict::Exact) continue;
+        md += "| `" + r.name + "` | " + ratio(r.ratio_p01) + " | " + ratio(r.ratio_median) + " | " +
+              ratio(r.ratio_p99) + " | " + ratio(r.ratio_max) +
+              fmt(" | %.2f %% |\n", 100.0 * r.ratio_over_share);
     }
     md += "\n## Functions, parameters and truths\n\n";
     for (const auto& r : results) {

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace sdfcheck {
 namespace {
@@ -49,7 +50,8 @@ const char* to_string(Verdict v) {
 
 Result check(const Case& c, const Options& o) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<vec3> pts = sample_shell(c, o, o.samples);
+    const std::vector<vec3> pts =
+        sample_shell(c, o, std::max(1, int(std::lround(c.sample_share * o.samples))));
     const size_t n = pts.size();
     std::vector<double> truth(n), value(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
@@ -65,6 +67,8 @@ Result check(const Case& c, const Options& o) {
     r.max_over_abs = r.max_over_rel = -kInf;
     double sum_out = 0.0, sum_in = 0.0;
     int n_out = 0, n_in = 0;
+    std::vector<double> ratios;
+    int ratio_over = 0;
     for (size_t i = 0; i < n; ++i) {
         const double s = truth[i], f = value[i];
         const double den = std::max(std::abs(s), o.rel_floor);
@@ -77,6 +81,21 @@ Result check(const Case& c, const Options& o) {
         if (err > o.rel_tol && ((s > 0.0 && f < 0.0) || (s < 0.0 && f > 0.0))) ++r.sign_errors;
         if (s >= o.ratio_min) sum_out += f / s, ++n_out;
         if (s <= -o.ratio_min) sum_in += f / s, ++n_in;
+        if (std::abs(s) >= o.ratio_min) {
+            ratios.push_back(f / s);
+            ratio_over += over / den > o.rel_tol;
+        }
+    }
+    if (ratios.empty()) {
+        r.ratio_p01 = r.ratio_median = r.ratio_p99 = r.ratio_max = std::nan("");
+    } else {
+        std::sort(ratios.begin(), ratios.end());
+        const auto q = [&](double f) {
+            return ratios[std::min(ratios.size() - 1, size_t(f * double(ratios.size())))];
+        };
+        r.ratio_p01 = q(0.01), r.ratio_median = q(0.5), r.ratio_p99 = q(0.99);
+        r.ratio_max = ratios.back();
+        r.ratio_over_share = double(ratio_over) / double(ratios.size());
     }
     r.mean_ratio = n_out ? sum_out / n_out : std::nan("");
     r.mean_ratio_inside = n_in ? sum_in / n_in : std::nan("");
@@ -127,8 +146,7 @@ std::vector<Result> run_all(const Options& o) {
         c.truth_error = o.truth_self_check ? numeric_error : std::nan("");
         out.push_back(check(c, o));
     }
-    {
-        Case c = perturbed_sphere_case(o);
+    for (Case c : {perturbed_sphere_case(o), perlin_sphere_case(o), mandelbulb_case(o)}) {
         c.truth_error = o.truth_self_check ? numeric_error : std::nan("");
         out.push_back(check(c, o));
     }

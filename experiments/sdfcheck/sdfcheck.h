@@ -21,7 +21,10 @@
 //   found numerically (ZeroSetDistance): seeds on the zero set from a fine grid, refined by a
 //   direction search with bisection. Every point it returns lies on the zero set, so it can
 //   only over-state the distance; its accuracy is measured by running the same method on the
-//   hard operations, whose exact truth is known (Result::truth_error).
+//   hard operations, whose exact truth is known (Result::truth_error). The same for the
+//   procedural leaves as compile() emits them: the displaced spheres divided by their Lipschitz
+//   bounds (documented bounds) and the Mandelbulb's estimator times its step factor (an
+//   estimate: reported with its SDF/true ratios, never failing).
 //
 // Errors are relative to max(|true distance|, Options::rel_floor): float32 evaluation at
 // coordinates of order 1 rounds by ~1e-7 absolute, which near the surface would otherwise read
@@ -73,6 +76,11 @@ struct Result {
     double max_err_rel = 0.0;       // max |SDF - true| / max(|true|, floor): exactness
     double mean_ratio = 0.0;        // mean SDF / true over outside points (|true| >= ratio_min)
     double mean_ratio_inside = 0.0; // the same inside (1 = exact, < 1 = conservative)
+    // SDF / true over the points with |true| >= ratio_min, both sides: how far from a bound
+    // (ratio <= 1) a function is, for estimates such as the Mandelbulb's.
+    double ratio_p01 = 0.0, ratio_median = 0.0, ratio_p99 = 0.0, ratio_max = 0.0;
+    // share of those points that over-estimate beyond the tolerance (as max_over_rel)
+    double ratio_over_share = 0.0;
     int sign_errors = 0;      // points where SDF and true disagree in sign beyond the tolerance
     double truth_error = 0.0; // estimated absolute accuracy of the truth
     double seconds = 0.0;
@@ -95,6 +103,9 @@ struct Case {
     std::function<double(glm::dvec3)> shell_distance;
     glm::dvec3 lo{-1.0}, hi{1.0};
     double truth_error = 1e-12;
+    // Points to sample, as a share of Options::samples: below 1 where each truth query is
+    // costly (the Mandelbulb's fractal zero set).
+    double sample_share = 1.0;
 };
 
 // Samples one case and measures it (in parallel; identical for any thread count).

@@ -170,13 +170,15 @@ struct Probe {
     }
 
     // Compass search over ray directions from a seed: fast on smooth parts of the zero set.
-    // Returns the distance (inf if the seed is unusable) and the direction u.
+    // Returns the distance and the direction u.
     double compass(dvec3 x0, double h, dvec3& u) const {
         double best = glm::length(x0 - p);
         if (best == 0.0) return 0.0;
         u = (x0 - p) / best;
+        // A seed on a feature thinner than float rounding (fractal dust) may not be found
+        // again along the ray: its own distance is kept, that of a sign change of f.
         for (double step = 1e-9; !across(best, u); step *= 2.0) {
-            if (step > 4.0 * h) return kInf;
+            if (step > 4.0 * h) return glm::length(x0 - p);
             best += step;
         }
         double theta = std::clamp(2.0 * h / best, 1e-4, 0.5), rot = 0.0;

@@ -78,6 +78,9 @@ TEST_CASE("sdfcheck tells an exact SDF, a bound and an over-estimate apart", "[s
     CHECK_FALSE(half.documented_ok);
     CHECK_FALSE(half.failed);
     CHECK(half.mean_ratio == Approx(0.5).epsilon(1e-5));
+    CHECK(half.ratio_p01 == Approx(0.5).epsilon(1e-5)); // every ratio is 0.5
+    CHECK(half.ratio_max == Approx(0.5).epsilon(1e-5));
+    CHECK(half.ratio_over_share == 0.0);
 
     // Twice the distance: sphere tracing would step through the surface.
     const auto twice = sdfcheck::check(
@@ -88,6 +91,8 @@ TEST_CASE("sdfcheck tells an exact SDF, a bound and an over-estimate apart", "[s
     CHECK(twice.failed);
     CHECK(twice.max_over_abs == Approx(o.shell).epsilon(0.05)); // d at the shell's edge
     CHECK(twice.mean_ratio == Approx(2.0).epsilon(1e-5));
+    CHECK(twice.ratio_median == Approx(2.0).epsilon(1e-5));
+    CHECK(twice.ratio_over_share > 0.95); // all but the points within rel_floor's rounding
 
     // An undocumented reference row is reported but never fails.
     auto ref = sphere_case([](vec3 p) { return 2.0f * marcher::sdSphere(p, 0.5f); }, "ref");
@@ -212,7 +217,7 @@ TEST_CASE("Every marcher SDF documented exact or bound never over-estimates the 
         CAPTURE(r.name, r.parameters, sdfcheck::to_string(r.documented),
                 sdfcheck::to_string(r.verdict), r.max_over_abs, r.max_over_rel, r.max_err_rel,
                 r.sign_errors, r.worst_point.x, r.worst_point.y, r.worst_point.z, r.truth_error);
-        CHECK(r.samples == o.samples);
+        CHECK(r.samples == (r.name.rfind("Mandelbulb", 0) == 0 ? o.samples / 50 : o.samples));
         if (r.documented == sdfcheck::Claim::None) continue;
         REQUIRE(r.max_over_rel <= 1e-5);
         REQUIRE(r.sign_errors == 0);
@@ -222,16 +227,16 @@ TEST_CASE("Every marcher SDF documented exact or bound never over-estimates the 
             CHECK(r.verdict == sdfcheck::Verdict::Exact);
             ++primitives;
         } else {
-            // min/max CSG is exact on one side only, and the perturbed sphere is divided by its
-            // Lipschitz bound, so these must come out bounds; the numeric truth of the smooth
-            // and displaced rows is accurate far below the tolerance.
+            // min/max CSG is exact on one side only, and the displaced spheres are divided by
+            // their Lipschitz bounds, so these must come out bounds; the numeric truth of the
+            // smooth and displaced rows is accurate far below the tolerance.
             CHECK(r.verdict == sdfcheck::Verdict::Bound);
             CHECK(r.truth_error <= 1e-6);
             ++operators;
         }
     }
     CHECK(primitives == 8);
-    CHECK(operators == 7); // 3 hard and 3 smooth CSG operators, the perturbed sphere
+    CHECK(operators == 8); // 3 hard and 3 smooth CSG operators, the two displaced spheres
 
     // The paper's prism formula with its centre off the origin mixes world and local
     // coordinates: a gross violation; Quilez's bound it came from is a bound.
@@ -244,6 +249,22 @@ TEST_CASE("Every marcher SDF documented exact or bound never over-estimates the 
     CHECK(row("paper prism formula, C != 0").verdict == sdfcheck::Verdict::Violation);
     CHECK(row("paper prism formula, C != 0").max_over_rel > 0.1);
     CHECK(row("Quilez sdTriPrism bound (reference)").verdict == sdfcheck::Verdict::Bound);
+
+    // The Perlin sphere divided by its Lipschitz bound is a bound, and a loose one (L counts
+    // every octave's worst gradient at once).
+    const auto perlin = row("Perlin sphere / L (compiled leaf)");
+    CHECK(perlin.verdict == sdfcheck::Verdict::Bound);
+    CHECK(perlin.ratio_max <= 1.0);
+    CHECK(perlin.ratio_median < 0.5);
+    // The Mandelbulb is reported, with the compiled step factor, never judged: an estimate,
+    // below its true distance at most points and above it at some (its zero set is rough at
+    // the scale of the seed grid, so the share above is only indicative at 20 points).
+    const auto bulb = row("Mandelbulb x step factor (compiled leaf)");
+    CHECK(bulb.documented == sdfcheck::Claim::None);
+    CHECK_FALSE(bulb.failed);
+    CHECK(bulb.parameters.find("step factor = 0.") != std::string::npos);
+    CHECK(bulb.ratio_median > 0.0);
+    CHECK(bulb.ratio_median < 1.0);
 }
 
 TEST_CASE("sdfcheck's report lists every function with its verdict and provenance", "[sdfcheck]") {

@@ -4,11 +4,16 @@
 #include "marcher/march.h"
 #include "marcher/node_transform.h"
 #include "marcher/preset.h"
+#include "marcher/render_cpu.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <optional>
 #include <random>
 #include <string>
@@ -413,5 +418,206 @@ TEST_CASE("a relaxed step that overshoots a thin wall falls back and hits it", "
         const marcher::Hit h = marcher::march(*prog, mp, ray);
         REQUIRE(h.hit);
         CHECK_THAT(h.t, Catch::Matchers::WithinAbs(2.995, 2e-5));
+    }
+}
+
+namespace {
+
+// --- The Mandelbulb against the accelerations ---
+
+// The pixel-centre depth and mask of a render (spp 1), and what it cost.
+struct Depths {
+    int width = 0, height = 0;
+    std::vector<float> z, mask, steps;
+    double seconds = 0.0, mean_steps = 0.0;
+};
+
+Depths render_depths(const marcher::Program& prog, const marcher::MarchParams& mp,
+                     scene::ImageSettings s) {
+    s.spp = 1;
+    Depths d;
+    d.width = s.width, d.height = s.height;
+    const size_t n = size_t(s.width) * size_t(s.height);
+    std::vector<float> rgb(3 * n), normal(3 * n), id(n);
+    d.z.resize(n), d.mask.resize(n), d.steps.resize(n);
+    const image::View v{s.width,       s.height,      rgb.data(),     d.z.data(),
+                        normal.data(), d.mask.data(), d.steps.data(), id.data()};
+    const marcher::RenderStats st = marcher::render_cpu(prog, mp, s, v);
+    d.seconds = st.seconds, d.mean_steps = st.mean_steps();
+    return d;
+}
+
+// How two renders of one view differ: pixels hit in one and not the other, and the relative
+// depth difference |za - zb| / zb of the pixels both hit.
+struct DepthDiff {
+    long mask = 0, common = 0, over = 0;
+    double max_rel = 0.0, p99_rel = 0.0;
+};
+
+DepthDiff compare(const Depths& a, const Depths& b) {
+    DepthDiff out;
+    std::vector<double> rel;
+    for (size_t i = 0; i < a.z.size(); ++i) {
+        if ((a.mask[i] > 0.5f) != (b.mask[i] > 0.5f)) ++out.mask;
+        if (a.mask[i] < 0.5f || b.mask[i] < 0.5f) continue;
+        rel.push_back(std::abs(double(a.z[i]) - double(b.z[i])) / double(b.z[i]));
+        out.over += rel.back() > 1e-4;
+    }
+    out.common = long(rel.size());
+    if (!rel.empty()) {
+        std::sort(rel.begin(), rel.end());
+        out.max_rel = rel.back();
+        out.p99_rel = rel[std::min(rel.size() - 1, size_t(0.99 * double(rel.size())))];
+    }
+    return out;
+}
+
+// The program with the Mandelbulb leaves' step factor replaced.
+std::unique_ptr<marcher::Program> with_step_factor(const marcher::Program& prog, float k) {
+    auto out = std::make_unique<marcher::Program>(prog);
+    for (int i = 0; i < out->count; ++i)
+        if (out->code[i].op == marcher::Op::Mandelbulb) out->code[i].inv_lipschitz = k;
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("an estimate leaf is stepped by a factor below 1 and never over-relaxed",
+          "[march][relax][estimate]") {
+    const char* bulb =
+        R"({"type": "mandelbulb", "power": 8, "iterations": 6, "material": "white"})";
+    const char* ball =
+        R"({"type": "sphere", "radius": 0.5, "material": "white", "transform": {"translate": [2, 0, 0]}})";
+    const auto bounds_only = test::compile_surfaces("[" + std::string(ball) + "]");
+    CHECK(bounds_only->relaxable);
+    const auto mixed = test::compile_surfaces("[" + std::string(ball) + "," + bulb + "]");
+    CHECK_FALSE(mixed->relaxable);
+    int estimates = 0;
+    for (int i = 0; i < mixed->count; ++i) {
+        const marcher::Instr& in = mixed->code[i];
+        if (in.op == marcher::Op::Sphere) CHECK(in.inv_lipschitz == 1.0f);
+        if (in.op != marcher::Op::Mandelbulb) continue;
+        ++estimates;
+        CHECK(in.inv_lipschitz > 0.0f);
+        CHECK(in.inv_lipschitz < 1.0f);
+        // the leaf's value is the estimator times the factor (eval.h)
+        const glm::vec3 p(0.3f, 0.9f, -0.2f);
+        CHECK(marcher::eval_primitive<marcher::Op::Mandelbulb>(*mixed, in, p) ==
+              marcher::sdMandelbulb(p, 8.0f, 6, 2.0f) * in.inv_lipschitz);
+    }
+    CHECK(estimates == 1);
+}
+
+TEST_CASE("the Mandelbulb's hits do not depend on the accelerations", "[march][relax][estimate]") {
+    // scenes/mandelbulb.json at 96 x 48, pixel centres. The truth is plain sphere tracing of
+    // the program compiled with neither bounds nor clipping, at omega 1.
+    // - omega: the Program is not relaxable (an estimate leaf), so the march runs at omega 1
+    //   whatever the parameters ask: depth, mask and steps are bit-identical.
+    // - clipping starts the march where the ray enters the bulbs' balls (grown by eps) instead
+    //   of at t = 0, and bounding spheres replace the far bulb's value by the union's so far
+    //   where its ball is farther: both change the points the march visits, not the surface it
+    //   converges to. Each march stops at the first visited point with d < eps, so two hits
+    //   of one surface lie within the eps shell along the ray, |dt| <= eps_DE / (k |g.dir|)
+    //   (eps_DE = eps / k the estimator's threshold, g its gradient, k the step factor): at
+    //   depth ~6.5 that is < 1e-5 relative except on grazing rays and thin features. Measured
+    //   (results/validation/mandelbulb_step_factor.md shows the same at 720 x 360): every
+    //   (this image, and results/validation/mandelbulb_step_factor.md at 720 x 360): p99 of
+    //   the common hits within 1e-5 relative, at most 6 of them (0.5 %) beyond 1e-4, none
+    //   beyond 1 %, at most one mask pixel. The few that move are rays past thin features,
+    //   where the estimator over-states the distance (sdfcheck: the factor times it exceeds
+    //   the true distance at 0.5 % of the points) and a step from another point lands beyond.
+    scene::Scene scene =
+        scene::load_scene(std::string(test::kSourceDir) + "/scenes/mandelbulb.json");
+    scene.image.width = 96, scene.image.height = 48;
+    marcher::MarchParams mp = marcher::precise_preset().march;
+    mp.omega = 1.0f;
+    const Depths truth = render_depths(*marcher::compile(scene, kPlain), mp, scene.image);
+    long hits = 0;
+    for (float m : truth.mask) hits += m > 0.5f;
+    REQUIRE(hits > 1000); // the bulbs fill a good part of the frame
+    for (const bool bounds : {false, true})
+        for (const bool clip : {false, true}) {
+            const auto prog = marcher::compile(scene, {.bounds = bounds, .clip = clip});
+            REQUIRE_FALSE(prog->relaxable);
+            CHECK(prog->options.bounds == bounds);
+            CHECK(prog->options.clip == clip);
+            mp.omega = 1.0f;
+            const Depths plain_omega = render_depths(*prog, mp, scene.image);
+            mp.omega = 1.6f;
+            const Depths relaxed = render_depths(*prog, mp, scene.image);
+            CAPTURE(bounds, clip);
+            CHECK(relaxed.z == plain_omega.z);
+            CHECK(relaxed.mask == plain_omega.mask);
+            CHECK(relaxed.steps == plain_omega.steps);
+            const DepthDiff d = compare(relaxed, truth);
+            CAPTURE(d.mask, d.common, d.max_rel, d.p99_rel);
+            if (!bounds && !clip) {
+                CHECK(relaxed.z == truth.z); // the same program, marched alike
+                CHECK(d.mask == 0);
+                continue;
+            }
+            CHECK(d.mask <= 1);
+            CHECK(d.p99_rel <= 1e-5);
+            CHECK(d.over <= 6); // of ~1300 common hits, beyond 1e-4 relative (measured: 4)
+            CHECK(d.max_rel <= 1e-2);
+        }
+}
+
+// The measurement behind compile.cpp's step factor (experiments/validate/
+// mandelbulb_step_factor.sh runs it and writes results/validation/mandelbulb_step_factor.md):
+// for each factor k, the render with k against the render with k / 2. The halved run keeps
+// the estimator's hit threshold (eps / k, since the leaf's value is k times the estimator) by
+// halving eps too, and has 100 times the step cap, so that it differs by its steps alone:
+// what it changes is what the longer steps got wrong. Prints markdown table rows.
+TEST_CASE("the Mandelbulb's step factor, measured", "[.step_factor]") {
+    scene::Scene bulbs =
+        scene::load_scene(std::string(test::kSourceDir) + "/scenes/mandelbulb.json");
+    scene::Scene close = bulbs; // one bulb from above, near and grazing
+    close.camera = {{-0.5f, 1.6f, 2.0f}, {-1.3f, 0.1f, 0.0f}, {0.0f, 1.0f, 0.0f}, 25.0f};
+    close.image.width = 240, close.image.height = 160;
+    const struct {
+        const char* name;
+        const scene::Scene& scene;
+    } views[] = {
+        {"scenes/mandelbulb.json, 720 x 360", bulbs},
+        {"close-up (lookfrom (-0.5, 1.6, 2), lookat (-1.3, 0.1, 0), vfov 25), 240 x 160", close}};
+    const marcher::MarchParams preset = marcher::precise_preset().march;
+    const auto shipped = marcher::compile(bulbs);
+    float chosen = 0.0f;
+    for (int i = 0; i < shipped->count; ++i)
+        if (shipped->code[i].op == marcher::Op::Mandelbulb) chosen = shipped->code[i].inv_lipschitz;
+    REQUIRE(chosen > 0.0f);
+    const auto pct = [](long n, long of) { return 100.0 * double(n) / double(std::max(of, 1L)); };
+    for (const auto& v : views) {
+        const auto prog = marcher::compile(v.scene);
+        const long pixels = long(v.scene.image.width) * v.scene.image.height;
+        // Before: the estimator unscaled and over-relaxed, against omega 1.
+        {
+            auto relaxed = with_step_factor(*prog, 1.0f);
+            relaxed->relaxable = true;
+            const Depths a = render_depths(*relaxed, preset, v.scene.image);
+            relaxed->relaxable = false;
+            const Depths b = render_depths(*relaxed, preset, v.scene.image);
+            const DepthDiff d = compare(a, b);
+            std::printf("| %s | 1, omega %.2g vs 1 (before) | %.1f | %.2f | - | %ld (%.4f %%) | "
+                        "%ld | %.2e | %.2e | %ld (%.3f %%) |\n",
+                        v.name, preset.omega, a.mean_steps, a.seconds, d.mask, pct(d.mask, pixels),
+                        d.common, d.p99_rel, d.max_rel, d.over, pct(d.over, d.common));
+        }
+        for (const float k : {1.0f, 0.5f, 0.25f}) {
+            const Depths a = render_depths(*with_step_factor(*prog, k), preset, v.scene.image);
+            marcher::MarchParams half = preset;
+            half.eps *= 0.5f, half.max_steps *= 100;
+            const Depths b = render_depths(*with_step_factor(*prog, 0.5f * k), half, v.scene.image);
+            long capped = 0;
+            for (float n : a.steps) capped += n >= float(preset.max_steps);
+            const DepthDiff d = compare(a, b);
+            std::printf("| %s | %s%g%s | %.1f | %.2f | %ld | %ld (%.4f %%) | %ld | %.2e | %.2e | "
+                        "%ld (%.3f %%) |\n",
+                        v.name, k == chosen ? "**" : "", k, k == chosen ? "**" : "", a.mean_steps,
+                        a.seconds, capped, d.mask, pct(d.mask, pixels), d.common, d.p99_rel,
+                        d.max_rel, d.over, pct(d.over, d.common));
+            std::fflush(stdout);
+        }
     }
 }
