@@ -160,6 +160,7 @@ marchlab_test(experiments_tests experiments
   experiments/sdfcheck_test.cpp
   experiments/speedup_test.cpp
   experiments/regress_test.cpp
+  experiments/figures_command_test.cpp
   experiments/hardening_test.cpp
   support/render_agreement_test.cpp)
 target_link_libraries(experiments_tests PRIVATE marchlab_render marchlab_validate marchlab_sdfcheck

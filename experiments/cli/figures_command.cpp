@@ -24,10 +24,9 @@ struct Figure {
     const char* scene;
     const char* caption;
     // The pixel-footprint lambda (MarchParams::footprint) the figure is rendered with unless
-    // --footprint is given; 0 keeps the threshold fixed. Sub-pixel detail (the displaced
-    // spheres' noise, the Mandelbulb's dust) is resolved differently by every sample at a
-    // fixed eps, which makes a few-spp figure grainy; the lambdas are the least-error choice of
-    // experiments/figures/footprint_study.sh (results/figures/footprint.md).
+    // --footprint is given; 0 keeps the threshold fixed. A figure takes one only where
+    // experiments/figures/footprint_study.sh (results/figures/footprint.md) measures its 2-spp
+    // image closer to a 256-spp fixed-eps reference than the fixed threshold's.
     float footprint = 0.0f;
 };
 
@@ -39,6 +38,8 @@ const Figure kFigures[] = {
     {"fig5", "csg.json", "Figure 5: union, intersection, difference"},
     {"fig6", "smooth.json", "Figure 6: smooth union with k = 0, 0.2, 0.6, 0.9"},
     {"fig7", "clouds.json", "Figure 7: surface-mapped and depth-marched Gardner and Perlin clouds"},
+    // Measured, and fixed: every lambda from 0.03 to 4 was farther from the reference (it
+    // lowers the Mandelbulb's sample noise, but converges to a thicker surface).
     {"fig8", "displacement.json", "Figure 8: diffuse perturbed and Perlin spheres", 0.0f},
     {"fig9", "mandelbulb.json", "Figure 9: Mandelbulbs at different view angles", 0.0f},
 };

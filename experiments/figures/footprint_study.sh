@@ -96,7 +96,11 @@ lines = [
     "with other work, so the seconds compare within one run only.",
     "",
     f"- command: `{command}`",
-    f"- commit: `{commit}` (each render's build is below)",
+    # The renders' own build commits (a reused reference may name an older one), then the
+    # checkout's when this table was written.
+    "- commit of the renders' build: "
+    + ", ".join(f"`{c}`" for c in dict.fromkeys(s["build"]["commit"] for s in stats.values()))
+    + f" (checkout when the table was written: `{commit}`)",
     f"- host: {first['host']}",
     f"- date: {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%dT%H:%M:%SZ}",
     f"- OpenImageIO: {oiio}",
