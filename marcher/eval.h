@@ -57,7 +57,7 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
                         : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
-        d = sdMandelbulb(p, a.x, int(a.y), a.z) * in.inv_lipschitz;
+        d = sdMandelbulb(p, a.x, int(a.y), a.z, in.inv_lipschitz);
     return d * in.xf.scale;
 }
 

@@ -69,9 +69,12 @@ MARCH_HD inline S displaced_bound(S length_p, float radius, float reach, S v, fl
 // paper writes them) with dr <- n r^(n-1) dr + 1 from dr = 1. The paper omits the estimator
 // (shared/DESIGN.md, errata). For orbits that stay bounded the same formula is kept (it is
 // negative where |z| ends below 1, as near the origin, and 0 at the origin itself). Not a
-// proven bound; marchlab sdfcheck measures it.
+// proven bound; marchlab sdfcheck measures it. `step_factor` scales the estimate only (the
+// compiler's factor below 1 for estimates, compile.cpp), not the ball's distance far out, which
+// is a bound as it stands and keeps the bounding sphere's contract (program.h, Op::Bound).
 template <Real3 V3>
-MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, float bailout) {
+MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, float bailout,
+                                           float step_factor = 1.0f) {
     using S = scalar_of<V3>;
     // |z^n| = |z|^n, so for |c| > 2^(1/(n-1)) = r_set, |z^n + c| >= |c|^n - |c| > |c| and the
     // orbit escapes: the set lies in the ball of radius r_set. Far outside it the estimator
@@ -98,7 +101,7 @@ MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, fl
         z = rn * V3(st * cp, st * sp, ct) + p;
         r = math::length(z);
     }
-    return r > 0.0f ? 0.5f * math::log(r) * r / dr : S(0.0f);
+    return r > 0.0f ? 0.5f * math::log(r) * r / dr * step_factor : S(0.0f);
 }
 
 } // namespace marcher
