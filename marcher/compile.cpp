@@ -70,7 +70,7 @@ public:
         std::visit([&](const auto& shape) { leaf(in, shape); }, n.shape);
         // Over-relaxation's overlap test is only sound for bounds (march.h).
         if (const float k = estimate_step_factor(in.op); k > 0.0f)
-            in.inv_lipschitz = k, prog_.relaxable = false;
+            in.inv_lipschitz = k, prog_.all_bounds = false;
         grow(+1, n);
     }
 
@@ -189,7 +189,7 @@ Material convert(const scene::Material& m) {
 }
 
 void code(Program& prog, const scene::Scene& scene, bool bounds) {
-    prog.count = 0, prog.stack_depth = 0, prog.relaxable = true;
+    prog.count = 0, prog.stack_depth = 0, prog.all_bounds = true;
     Emitter emit(prog, scene.source, bounds);
     for (size_t i = 0; i < scene.surfaces.size(); ++i) {
         emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);

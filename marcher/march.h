@@ -73,7 +73,7 @@ struct MarchState {
 
     MarchState() = default;
     MARCH_HD MarchState(const Program& prog, const MarchParams& mp, const Ray& ray)
-        : t_stop(mp.t_max), omega(prog.relaxable ? mp.omega : 1.0f) {
+        : t_stop(mp.t_max), omega(prog.all_bounds ? mp.omega : 1.0f) {
         // Without regions (not compiled, or overflowed) the interval is [0, infinity).
         const Interval clip = ray_interval(prog.regions, mp.eps, ray);
         if (clip.lo > clip.hi) {

@@ -20,7 +20,7 @@ struct Preset {
 // ray to float precision (refine.h), and the normal is the exact gradient there (AD). No
 // t_max: a ray marches until it leaves the scene's clipping regions (planes and infinite
 // cylinders reach any distance); max_steps bounds every ray's work. Relaxed steps (omega 1.6,
-// with the overlap fallback; never for estimates such as the Mandelbulb, Program::relaxable),
+// with the overlap fallback; never for estimates such as the Mandelbulb, Program::all_bounds),
 // bounding spheres and ray clipping change how fast a ray gets there, not where it stops.
 inline Preset precise_preset() {
     Preset p;

@@ -84,10 +84,12 @@ struct Program {
     int count = 0;       // instructions used
     int stack_depth = 0; // the largest evaluation stack the code needs (<= kMaxStack)
     Instr code[kMaxInstructions];
-    // False where a leaf is a distance estimate rather than a bound (the Mandelbulb): the
+    // False where a leaf is a distance estimate rather than a bound (the Mandelbulb). The
     // overlap test of over-relaxation (march.h) is only sound for bounds, so such a program is
-    // marched with omega 1 whatever the parameters ask.
-    bool relaxable = true;
+    // marched with omega 1 whatever the parameters ask; and its hits are not refined
+    // (refine.h): an estimate is flat near its zero, so the zero along the ray moves with
+    // wherever the march happened to stop.
+    bool all_bounds = true;
     RayRegions regions; // where rays can meet a surface; empty without bounds (ray_clip.h)
 
     int material_count = 0;

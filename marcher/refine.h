@@ -15,8 +15,11 @@
 // Newton steps that leave it are replaced by bisection, so the iteration converges,
 // quadratically where the surface is smooth.
 //
-// A hit the march found inside (d <= 0: the paper preset's minimum step, or an estimate such as
-// the Mandelbulb's) is bracketed by the last point before it that was outside.
+// A hit the march found inside (d <= 0: the paper preset's minimum step) is bracketed by the
+// last point before it that was outside. Programs with a distance estimate (the Mandelbulb)
+// are not refined: an estimate is flat near its zero (0.5 ln r r / dr is tiny across a thick
+// layer of dust), so its zero along the ray moves with where the march stopped; refined, the
+// Mandelbulb's hits moved by up to 3e-3 relative (p99 9e-5) and came to depend on ray clipping.
 #pragma once
 
 #include "marcher/eval_gradient.h"
@@ -74,7 +77,7 @@ MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp
     float t = h.t;
     GradSample s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
     const RefinedHit keep{t, s, s.d == 0.0f};
-    if (s.d == 0.0f) return keep;
+    if (s.d == 0.0f || !prog.all_bounds) return keep; // estimates are not refined (program.h)
     if (s.d < 0.0f) { // found inside: the bracket is [the last point outside, the hit]
         if (!(h.d_out > 0.0f && h.t_out < t)) return keep;
         const GradSample out = evaluate_with_gradient(prog, ray.origin + h.t_out * ray.dir);

@@ -489,9 +489,9 @@ TEST_CASE("an estimate leaf is stepped by a factor below 1 and never over-relaxe
     const char* ball =
         R"({"type": "sphere", "radius": 0.5, "material": "white", "transform": {"translate": [2, 0, 0]}})";
     const auto bounds_only = test::compile_surfaces("[" + std::string(ball) + "]");
-    CHECK(bounds_only->relaxable);
+    CHECK(bounds_only->all_bounds);
     const auto mixed = test::compile_surfaces("[" + std::string(ball) + "," + bulb + "]");
-    CHECK_FALSE(mixed->relaxable);
+    CHECK_FALSE(mixed->all_bounds);
     int estimates = 0;
     for (int i = 0; i < mixed->count; ++i) {
         const marcher::Instr& in = mixed->code[i];
@@ -511,7 +511,7 @@ TEST_CASE("an estimate leaf is stepped by a factor below 1 and never over-relaxe
 TEST_CASE("the Mandelbulb's hits do not depend on the accelerations", "[march][relax][estimate]") {
     // scenes/mandelbulb.json at 96 x 48, pixel centres. The truth is plain sphere tracing of
     // the program compiled with neither bounds nor clipping, at omega 1.
-    // - omega: the Program is not relaxable (an estimate leaf), so the march runs at omega 1
+    // - omega: the Program is not all_bounds (an estimate leaf), so the march runs at omega 1
     //   whatever the parameters ask: depth, mask and steps are bit-identical.
     // - clipping starts the march where the ray enters the bulbs' balls (grown by eps) instead
     //   of at t = 0, and bounding spheres replace the far bulb's value by the union's so far
@@ -538,7 +538,7 @@ TEST_CASE("the Mandelbulb's hits do not depend on the accelerations", "[march][r
     for (const bool bounds : {false, true})
         for (const bool clip : {false, true}) {
             const auto prog = marcher::compile(scene, {.bounds = bounds, .clip = clip});
-            REQUIRE_FALSE(prog->relaxable);
+            REQUIRE_FALSE(prog->all_bounds);
             CHECK(prog->options.bounds == bounds);
             CHECK(prog->options.clip == clip);
             mp.omega = 1.0f;
@@ -594,9 +594,9 @@ TEST_CASE("the Mandelbulb's step factor, measured", "[.step_factor]") {
         // Before: the estimator unscaled and over-relaxed, against omega 1.
         {
             auto relaxed = with_step_factor(*prog, 1.0f);
-            relaxed->relaxable = true;
+            relaxed->all_bounds = true;
             const Depths a = render_depths(*relaxed, preset, v.scene.image);
-            relaxed->relaxable = false;
+            relaxed->all_bounds = false;
             const Depths b = render_depths(*relaxed, preset, v.scene.image);
             const DepthDiff d = compare(a, b);
             std::printf("| %s | 1, omega %.2g vs 1 (before) | %.1f | %.2f | - | %ld (%.4f %%) | "

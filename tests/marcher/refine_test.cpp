@@ -179,3 +179,25 @@ TEST_CASE("the footprint threshold grows with distance and stops rays sooner", "
         marcher::make_camera_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 90.0f), 200, 100);
     CHECK(cam.pixel_angle() == Approx(0.02f));
 }
+
+TEST_CASE("an estimate's hits are not refined: the march's t stands", "[refine][estimate]") {
+    // The Mandelbulb's estimator is flat near its zero, so refined hits would move with where
+    // the march stopped (refine.h); the normal is still its exact gradient there.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "mandelbulb", "power": 8, "iterations": 6, "bailout": 2, "transform": {"translate": [0, 0, -3]}, "material": "white"}])");
+    REQUIRE_FALSE(prog->all_bounds);
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    int hits = 0;
+    for (int i = -5; i <= 5; ++i) {
+        const marcher::Ray ray = ray_from({0, 0, 0}, {0.05 * i, 0.03 * i, -1.0});
+        const marcher::Hit h = marcher::march(*prog, mp, ray);
+        const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+        CHECK(tr.hit == h.hit);
+        if (!h.hit) continue;
+        ++hits;
+        CHECK(tr.t == h.t);
+        const glm::vec3 g = marcher::evaluate_with_gradient(*prog, ray.origin + h.t * ray.dir).grad;
+        CHECK(tr.normal == marcher::unit_normal(g));
+    }
+    CHECK(hits > 5);
+}
