@@ -51,10 +51,27 @@ MARCH_HD inline float float_spacing(float t) {
     return glm::max(glm::abs(t), 1e-30f) * 1.2e-7f;
 }
 
-// Safeguarded Newton in [lo, hi] (outside at lo, inside at hi), from the evaluation s at t,
-// one of the two; `best` holds the smaller |d| of the two ends.
+// Whether an evaluation is one the ray enters the surface at: d falls along the ray.
+MARCH_HD inline bool entering(const GradSample& s, const Ray& ray) {
+    return glm::dot(s.grad, ray.dir) < 0.0f;
+}
+
+// The normal's gradient. Where the zero lies on a kink of the SDF (an unsigned distance |x|
+// near x = 0, as the pyramid's faces are outside it), rounding can give the gradient of the
+// wrong side there, or zero; at the surface the ray enters d must fall along the ray, so where
+// the gradient at the zero says otherwise, the normal comes from `in`, the last point outside
+// where it did, a few float spacings before.
+MARCH_HD inline RefinedHit with_entering_normal(RefinedHit r, const GradSample& in,
+                                                const Ray& ray) {
+    if (!entering(r.at, ray)) r.at.grad = in.grad;
+    return r;
+}
+
+// Safeguarded Newton in [lo, hi] (outside at lo, inside at hi), from the evaluation s at t, one
+// of the two; `best` holds the smaller |d| of the two ends, `in` the last entering evaluation
+// outside.
 MARCH_HD inline RefinedHit bracketed_zero(const Program& prog, const Ray& ray, float lo, float hi,
-                                          float t, GradSample s, RefinedHit best) {
+                                          float t, GradSample s, GradSample in, RefinedHit best) {
     for (int i = 0; i < kMaxBracketSteps && s.d != 0.0f; ++i) {
         if (hi - lo <= float_spacing(hi)) break;
         const float slope = glm::dot(s.grad, ray.dir);
@@ -63,10 +80,15 @@ MARCH_HD inline RefinedHit bracketed_zero(const Program& prog, const Ray& ray, f
         if (next == t) break;
         t = next;
         s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
-        (s.d > 0.0f ? lo : hi) = t;
+        if (s.d > 0.0f) {
+            lo = t;
+            if (entering(s, ray)) in = s;
+        } else {
+            hi = t;
+        }
         if (glm::abs(s.d) <= glm::abs(best.at.d)) best = {t, s, true};
     }
-    return best;
+    return with_entering_normal(best, in, ray);
 }
 
 } // namespace detail
@@ -83,22 +105,26 @@ MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp
         const GradSample out = evaluate_with_gradient(prog, ray.origin + h.t_out * ray.dir);
         const RefinedHit best =
             glm::abs(out.d) < -s.d ? RefinedHit{h.t_out, out, true} : RefinedHit{t, s, true};
-        return detail::bracketed_zero(prog, ray, h.t_out, t, t, s, best);
+        return detail::bracketed_zero(prog, ray, h.t_out, t, t, s, out, best);
     }
-    const float incidence = glm::max(-glm::dot(s.grad, ray.dir), kMinIncidence);
-    const float end = t + kRefineWindow * mp.eps_at(t) / incidence;
+    if (!detail::entering(s, ray)) return keep; // not approaching the surface here
+    const float end =
+        t + kRefineWindow * mp.eps_at(t) / glm::max(-glm::dot(s.grad, ray.dir), kMinIncidence);
+    GradSample in = s; // the last entering evaluation outside
     for (int i = 0; i < kMaxForwardSteps; ++i) {
-        const float slope = glm::dot(s.grad, ray.dir);
-        const float newton = slope < 0.0f ? t - s.d / slope : end;
+        const float slope = glm::dot(in.grad, ray.dir);
+        const float newton = t - s.d / slope; // along the last entering slope
         const float next = glm::min(glm::max(newton, t + s.d), end);
-        if (next <= t) return {t, s, true}; // the step rounds to nothing: converged from outside
+        if (next <= t) // the step rounds to nothing: converged from outside
+            return detail::with_entering_normal({t, s, true}, in, ray);
         const GradSample n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
         if (n.d <= 0.0f) {
             const RefinedHit best =
                 glm::abs(s.d) < -n.d ? RefinedHit{t, s, true} : RefinedHit{next, n, true};
-            return detail::bracketed_zero(prog, ray, t, next, next, n, best);
+            return detail::bracketed_zero(prog, ray, t, next, next, n, in, best);
         }
         t = next, s = n;
+        if (detail::entering(s, ray)) in = s;
         if (t >= end) break; // left the window outside: no crossing within the march's reach
     }
     return keep;

@@ -192,15 +192,30 @@ if(NOT MARCHLAB_SANITIZE)
   set_tests_properties(regress_golden_images PROPERTIES LABELS experiments)
 endif()
 
-# The marcher's accuracy against the exact Embree reference on every canonical analytic
-# scene (issue: mask <= 0.1 %, p99 |dZ| <= 1e-4 of the extent, p99 normal error <= 0.5 deg).
+# The marcher's accuracy against the exact Embree reference on the canonical analytic scenes
+# (issue 15's floors: p99 |dZ| <= 2e-6 of the extent, p99 normal error <= 0.005 deg, mask
+# disagreement <= 0.0011 %; measured in results/validation/precise/). boxes.json is judged on its
+# own below: its ground plane runs to the horizon, where a float camera ray's direction alone
+# moves the depth by more than that.
 add_test(NAME validate_canonical_scenes_precise
          COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
-                 scenes/boxes.json --width 512 --height 512 --preset precise
+                 --width 512 --height 512 --preset precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-precise
-                 --max-mask-percent 0.1 --max-id-percent 0.1 --max-dz-p99 1e-4 --max-normal-p99 0.5
+                 --max-mask-percent 0.0011 --max-id-percent 0.0011 --max-dz-p99 2e-6
+                 --max-normal-p99 0.005
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
+# boxes.json: 4 % of its hits lie beyond t = 100 toward the horizon (none was marched before the
+# precise preset lost its t_max), where the float ray's direction (resolution 6e-8 rad) moves a
+# grazing hit's depth by about t 6e-8 / tan(elevation): p99 |dZ| 3.4e-4 of the extent, while its
+# hits within t < 10 agree to p99 1.4e-6 (2.8e-7 of the extent).
+add_test(NAME validate_boxes_precise
+         COMMAND marchlab validate scenes/boxes.json --width 512 --height 512 --preset precise
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/validation-boxes
+                 --max-mask-percent 0.0011 --max-id-percent 0.0011 --max-dz-p99 5e-4
+                 --max-normal-p99 0.005
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate_boxes_precise PROPERTIES LABELS experiments)
 
 # No t_max (issue 15): hits beyond t = 100 in a corner, against references not cut off, with
 # no pixel hit by one renderer only.
@@ -213,10 +228,12 @@ set_tests_properties(validate_far_ground_no_t_max PROPERTIES LABELS "experiments
 
 # Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
 # depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
-# >= 99.5 % for every pair). Small images: Blender's start-up and Booleans dominate.
+# >= 99.5 % for every pair). Small images: Blender's start-up and Booleans dominate. A t_max of
+# 100 for all four: Blender's planes end 1000 from the camera, and boxes.json's horizon is
+# judged above.
 add_test(NAME validate_four_renderers
          COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
-                 scenes/boxes.json --width 128 --height 128 --preset precise
+                 scenes/boxes.json --width 128 --height 128 --preset precise --t-max 100
                  --references embree,povray,blender
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-four-way
                  --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5

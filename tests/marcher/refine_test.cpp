@@ -201,3 +201,24 @@ TEST_CASE("an estimate's hits are not refined: the march's t stands", "[refine][
     }
     CHECK(hits > 5);
 }
+
+TEST_CASE("a refined hit on a kink of the SDF still has its surface's normal", "[refine]") {
+    // Outside the pyramid its faces are unsigned triangle distances, |x| with a zero gradient
+    // at x = 0: where the refined zero is exactly there, the normal comes from the last point
+    // outside. Every hit must have a unit normal facing the camera.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "pyramid", "base": 1.2, "height": 1, "transform": {"translate": [0, -0.5, -3], "rotate": [0, 20, 0]}, "material": "white"}])");
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    int hits = 0;
+    for (int i = 0; i < 64; ++i)
+        for (int j = 0; j < 64; ++j) {
+            const marcher::Ray ray = ray_from({0, 0, 0}, {(i - 32) / 160.0, (j - 32) / 160.0, -1.0});
+            const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+            if (!tr.hit) continue;
+            ++hits;
+            CAPTURE(i, j, tr.t, tr.normal.x, tr.normal.y, tr.normal.z);
+            CHECK(glm::length(tr.normal) == Approx(1.0f).margin(1e-6));
+            CHECK(glm::dot(tr.normal, ray.dir) < 0.0f);
+        }
+    CHECK(hits > 500);
+}
