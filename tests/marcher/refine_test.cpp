@@ -212,7 +212,8 @@ TEST_CASE("a refined hit on a kink of the SDF still has its surface's normal", "
     int hits = 0;
     for (int i = 0; i < 64; ++i)
         for (int j = 0; j < 64; ++j) {
-            const marcher::Ray ray = ray_from({0, 0, 0}, {(i - 32) / 160.0, (j - 32) / 160.0, -1.0});
+            const marcher::Ray ray =
+                ray_from({0, 0, 0}, {(i - 32) / 160.0, (j - 32) / 160.0, -1.0});
             const marcher::Trace tr = marcher::trace(*prog, mp, ray);
             if (!tr.hit) continue;
             ++hits;
