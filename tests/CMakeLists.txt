@@ -194,9 +194,9 @@ endif()
 
 # The marcher's accuracy against the exact Embree reference on the canonical analytic scenes
 # (issue 15's floors: p99 |dZ| <= 2e-6 of the extent, p99 normal error <= 0.005 deg, mask
-# disagreement <= 0.00115 % (3 pixels at 512², as before); measured in results/validation/precise/). boxes.json is judged on its
-# own below: its ground plane runs to the horizon, where a float camera ray's direction alone
-# moves the depth by more than that.
+# disagreement <= 0.00115 %, the 3 pixels of 512^2 it was; results/validation/precise/).
+# boxes.json is judged on its own below: its ground plane runs to the horizon, where a float
+# camera ray's direction alone moves the depth by more than that.
 add_test(NAME validate_canonical_scenes_precise
          COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
                  --width 512 --height 512 --preset precise
