@@ -1,5 +1,5 @@
 // GPU and CPU images agree (the CUDA issue): the same scenes, the same sample positions, the
-// same marcher code, judged by tests/support/render_agreement.h (1e-3 per colour channel, 1e-5
+// same marcher code, judged by tests/support/render_agreement.h (1e-3 per colour channel, 2e-6
 // of the depth, silhouette pixels excepted up to 0.1 % of the image; the header says why).
 // Exits 77 (CTest's skip code here) with the reason when no GPU is usable.
 #include "cuda/render_cuda.h"

@@ -2,6 +2,7 @@
 #include "marcher/eval_batch.h"
 #include "marcher/march.h"
 #include "marcher/preset.h"
+#include "tests/support/ray_sphere.h"
 #include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
@@ -12,16 +13,6 @@
 using Catch::Matchers::WithinAbs;
 
 namespace {
-
-// First root of |o + t d - c| = r in double, or -1.
-double ray_sphere(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, double r) {
-    const glm::dvec3 oc = o - c;
-    const double b = glm::dot(oc, d), q = glm::dot(oc, oc) - r * r;
-    const double disc = b * b - q;
-    if (disc < 0.0) return -1.0;
-    const double t = -b - std::sqrt(disc);
-    return t >= 0.0 ? t : -1.0;
-}
 
 const char* kSphere =
     R"([{"type": "sphere", "radius": 0.5, "transform": {"translate": [0.2, -0.1, -2]}, "material": "white"}])";
@@ -37,7 +28,7 @@ TEST_CASE("march hits a sphere at the analytic depth within eps / |cos theta|", 
     int hits = 0;
     for (int i = 0; i < 2000; ++i) {
         const glm::dvec3 d = glm::normalize(glm::dvec3(u(rng), u(rng), -1.0));
-        const double t_true = ray_sphere(glm::dvec3(0.0), d, c, 0.5);
+        const double t_true = test::ray_sphere(glm::dvec3(0.0), d, c, 0.5);
         const marcher::Hit h = marcher::march(*prog, mp, {glm::vec3(0.0f), glm::vec3(d)});
         CAPTURE(d.x, d.y, d.z, t_true, h.t, h.steps);
         if (t_true < 0.0) {
@@ -65,7 +56,8 @@ TEST_CASE("paper preset overshoots into the surface by at most the minimum step"
     std::uniform_real_distribution<double> u(-0.15, 0.15);
     for (int i = 0; i < 500; ++i) {
         const glm::dvec3 d = glm::normalize(glm::dvec3(0.2 + u(rng), -0.1 + u(rng), -2.0));
-        const double t_true = ray_sphere(glm::dvec3(0.0), d, glm::dvec3(0.2, -0.1, -2.0), 0.5);
+        const double t_true =
+            test::ray_sphere(glm::dvec3(0.0), d, glm::dvec3(0.2, -0.1, -2.0), 0.5);
         REQUIRE(t_true > 0.0);
         const marcher::Hit h = marcher::march(*prog, mp, {glm::vec3(0.0f), glm::vec3(d)});
         CAPTURE(t_true, h.t);

@@ -3,6 +3,7 @@
 // the footprint's growing threshold.
 #include "marcher/pixel.h"
 #include "marcher/preset.h"
+#include "tests/support/ray_sphere.h"
 #include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
@@ -11,16 +12,6 @@
 #include <random>
 
 namespace {
-
-// First root of |o + t d - c| = r in double, or -1.
-double ray_sphere(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, double r) {
-    const glm::dvec3 oc = o - c;
-    const double b = glm::dot(oc, d), q = glm::dot(oc, oc) - r * r;
-    const double disc = b * b - q;
-    if (disc < 0.0) return -1.0;
-    const double t = -b - std::sqrt(disc);
-    return t >= 0.0 ? t : -1.0;
-}
 
 // The float spacing at x.
 double ulp(double x) {
@@ -51,7 +42,7 @@ TEST_CASE("refined sphere hits lie at the analytic depth to float precision", "[
     for (int i = 0; i < 2000; ++i) {
         const marcher::Ray ray = ray_from({0, 0, 0}, {u(rng), u(rng), -1.0});
         const glm::dvec3 d(ray.dir);
-        const double t_true = ray_sphere(glm::dvec3(0.0), d, c, 0.5);
+        const double t_true = test::ray_sphere(glm::dvec3(0.0), d, c, 0.5);
         if (t_true < 0.0) continue;
         const glm::dvec3 n_true = glm::normalize(t_true * d - c);
         const double cos_theta = std::abs(glm::dot(n_true, d));

@@ -5,10 +5,16 @@
 //
 // The rule. Both renderers run the same float code with the same IEEE operations in the same
 // order (neither fuses multiply-adds: CMakeLists.txt), but the GPU's sin, pow and friends
-// differ from glibc's in the last bits. Distances then differ by an ulp or so; normals (central
-// differences over 2h = 2e-4) and the specular term magnify that, hence 1e-3 per colour channel
-// and 1e-5 of the depth. (Measured on the CPU: toggling FMA contraction alone moved interior
-// colours by up to 4.9e-3 on clouds.json and depths by up to 5.6e-6 of the depth.)
+// differ from glibc's in the last bits. Distances then differ by an ulp or so. Revisited for
+// issue 15 (hits refined, AD normals): the march's own hit could land anywhere within
+// eps / cos theta of the surface, so an ulp that changed one step moved it by up to ~5e-6 of
+// the depth; refinement puts both renderers' hits at the SDF's float zero, a few ulps apart
+// whatever path the march took, hence 2e-6 of the depth (the Mandelbulb, whose hits are not
+// refined, is not among the scenes compared). Normals are now exact gradients with no 1/h to
+// magnify an ulp, but the specular term and the clouds' textures still turn ulps of position
+// into colour, hence 1e-3 per colour channel, as before. (Measured on the CPU before issue 15:
+// toggling FMA contraction alone moved interior colours by up to 4.9e-3 on clouds.json and
+// depths by up to 5.6e-6 of the depth. Not yet measured on a GPU: no GPU has been lent.)
 //
 // A sample ray that grazes a silhouette may hit on one renderer and miss (or hit another
 // surface) on the other: a whole-sample jump in colour. So pixels on an edge of either
@@ -34,7 +40,7 @@ struct RenderPlanes {
 
 struct AgreementRule {
     double colour = 1e-3;      // per channel
-    double depth = 1e-5;       // relative, where both hit
+    double depth = 2e-6;       // relative, where both hit
     double edge_budget = 1e-3; // share of the image that may exceed them, on edges only
 };
 

@@ -35,7 +35,7 @@ TEST_CASE("identical renders agree, with 200 edge pixels found", "[agreement]") 
     CHECK(r.max_colour == 0.0);
 }
 
-TEST_CASE("an interior pixel beyond 1e-3 in colour or 1e-5 in depth fails", "[agreement]") {
+TEST_CASE("an interior pixel beyond 1e-3 in colour or 2e-6 in depth fails", "[agreement]") {
     const auto a = two_halves();
     auto b = a;
     b.rgb[3 * at(10, 20) + 1] += 9e-4f; // within
@@ -49,12 +49,12 @@ TEST_CASE("an interior pixel beyond 1e-3 in colour or 1e-5 in depth fails", "[ag
     CHECK(r.worst_y == 20);
 
     auto c = a;
-    c.z[at(70, 70)] = 2.0f * (1.0f + 5e-6f);
+    c.z[at(70, 70)] = 2.0f * (1.0f + 1e-6f);
     CHECK(test::compare_renders(a, c).ok);
-    c.z[at(70, 70)] = 2.0f * (1.0f + 2e-5f);
+    c.z[at(70, 70)] = 2.0f * (1.0f + 4e-6f);
     r = test::compare_renders(a, c);
     CHECK_FALSE(r.ok);
-    CHECK(r.max_interior_depth == Approx(2e-5).epsilon(0.05));
+    CHECK(r.max_interior_depth == Approx(4e-6).epsilon(0.05));
 }
 
 TEST_CASE("edge pixels may jump a whole sample, on at most 0.1 % of the image", "[agreement]") {
