@@ -9,9 +9,12 @@
 namespace marcher {
 namespace {
 
-// Leaves whose value is a distance estimate rather than a proven bound, with the step factor
-// that makes marching them independent of the accelerations: halving it again moves no hit
-// (results/validation/mandelbulb_step_factor.md, experiments/validate/mandelbulb_step_factor.sh).
+// Leaves whose value is a distance estimate rather than a proven bound, with their step factor,
+// chosen by measurement (results/validation/mandelbulb_step_factor.md,
+// experiments/validate/mandelbulb_step_factor.sh): at 0.5, halving it again changes 0.006 % of
+// the mask and moves 0.09 % of the common hits by more than 1e-4 (p99 1.7e-6); smaller factors
+// move fewer but run rays out of the 1000 steps. Issue 15's "no hit moves more than 1e-4" is
+// not met by any factor down to 1/32: thin features of the dust are stepped over.
 // 0 for a bound. A new estimate leaf is one more case here.
 float estimate_step_factor(Op op) {
     switch (op) {

@@ -60,7 +60,8 @@ MARCH_HD inline bool resolve_hit(const Program& prog, const MarchParams& mp, con
         at = r.at;
         if (at.leaf >= 0) tr.leaf = at.leaf;
     } else {
-        at = evaluate_with_gradient(prog, ray.origin + h.t * ray.dir);
+        at = detail::hit_gradient(prog, ray, h,
+                                  evaluate_with_gradient(prog, ray.origin + h.t * ray.dir));
     }
     if (mp.normals == Normals::Central) return true;
     tr.normal = unit_normal(at.grad);

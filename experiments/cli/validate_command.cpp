@@ -266,16 +266,17 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
     run.renderers.insert(run.renderers.end(), refs.begin(), refs.end());
     const validate::Thresholds limits = run.applied();
     const marcher::Preset preset = a.march.preset_with_overrides();
-    run.parameters = {
-        {"preset", a.march.preset},
-        {"march", run_info::to_json(preset.march)},
-        {"compile", run_info::to_json(preset.compile)},
-        {"spp", 1},
-        {"threads", cli::threads_used(a.threads)},
-        {"references", refs},
-        {"reference_max_distance", std::isfinite(preset.march.t_max)
-                                       ? "t_max: references cut off where the marcher stops"
-                                       : "none: no t_max, references not cut off"}};
+    run.parameters = {{"preset", a.march.preset},
+                      {"march", run_info::to_json(preset.march)},
+                      {"compile", run_info::to_json(preset.compile)},
+                      {"spp", 1},
+                      {"threads", cli::threads_used(a.threads)},
+                      {"references", refs},
+                      {"reference_max_distance",
+                       std::isfinite(preset.march.t_max)
+                           ? "t_max: references cut off where the marcher stops"
+                           : "none: no t_max, references not cut off (Embree's planes and "
+                             "infinite cylinders end 1e5 from the origin)"}};
     std::vector<NamedImage> images;
     std::vector<std::string> failed;
     for (const LoadedScene& l : scenes) {
@@ -297,7 +298,7 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
                             l.path.c_str(), r.width, r.height, p.a.c_str(), p.b.c_str(),
                             c.mask_disagreement_percent(), c.different_surface_percent());
                 if (c.measured())
-                    std::printf(", |dZ| p99 %.2e (%.2e of extent), normal p99 %.3f deg", c.dz.p99,
+                    std::printf(", |dZ| p99 %.2e (%.2e of extent), normal p99 %.2g deg", c.dz.p99,
                                 c.dz_relative.p99, c.normal_deg.p99);
                 else
                     std::printf(", |dZ| p99 n/a, normal p99 n/a (no common hits on the same "

@@ -57,7 +57,7 @@ for fig in fig8:displacement fig9:mandelbulb; do
   printf '%s\t%s\tref\t-\t%s\tyes\t0\n' "$id" "$scene" "$ref_spp" >>"$rows"
   echo "footprint_study: $scene: fixed eps and footprints $lambdas, $spp spp" >&2
   # Each also without hit refinement: refinement steps on from the march's hit to the SDF's
-  # zero, up to kRefineReach eps(t) (marcher/refine.h), which can reach into the very detail
+  # zero, up to kRefineWindow eps(t) / cos theta (marcher/refine.h), which can reach into the very detail
   # the footprint stepped over. The figures keep the preset's refinement; these rows say what
   # that costs.
   for refine in yes no; do

@@ -520,7 +520,6 @@ TEST_CASE("the Mandelbulb's hits do not depend on the accelerations", "[march][r
     //   of one surface lie within the eps shell along the ray, |dt| <= eps_DE / (k |g.dir|)
     //   (eps_DE = eps / k the estimator's threshold, g its gradient, k the step factor): at
     //   depth ~6.5 that is < 1e-5 relative except on grazing rays and thin features. Measured
-    //   (results/validation/mandelbulb_step_factor.md shows the same at 720 x 360): every
     //   (this image, and results/validation/mandelbulb_step_factor.md at 720 x 360): p99 of
     //   the common hits within 1e-5 relative, at most 6 of them (0.5 %) beyond 1e-4, none
     //   beyond 1 %, at most one mask pixel. The few that move are rays past thin features,

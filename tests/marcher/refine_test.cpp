@@ -99,8 +99,9 @@ TEST_CASE("refinement finds a thin box's front face, never its back or the floor
 
 TEST_CASE("a ray grazing a sphere within eps keeps the march's hit on that sphere", "[refine]") {
     // Passes 0.5e-5 outside a sphere of radius 0.5 centred on (0, 0, -2); a floor z = -4 lies
-    // behind. The march counts the near miss as a hit (d < eps); there is no zero crossing to
-    // refine to, and the look-ahead must not run on to the floor.
+    // behind, far beyond the refinement's window (2 eps / cos theta, about 0.02 here). The march
+    // counts the near miss as a hit (d < eps); there is no zero crossing to refine to, so the
+    // march's t must stand.
     const auto prog = test::compile_surfaces(
         R"([{"type": "sphere", "radius": 0.5, "transform": {"translate": [0, 0, -2]}, "material": "white"},
             {"type": "plane", "normal": [0, 0, 1], "offset": -4, "material": "white"}])");
@@ -133,7 +134,7 @@ TEST_CASE("without a t_max, a far ground plane is hit at its analytic depth", "[
         const marcher::Trace tr = marcher::trace(*prog, mp, ray);
         CAPTURE(h, t_true, tr.t, tr.steps);
         REQUIRE(tr.hit);
-        CHECK(std::abs(double(tr.t) - t_true) <= 0.5e-6 * t_true);
+        CHECK(std::abs(double(tr.t) - t_true) <= 2.0 * ulp(t_true));
         CHECK(tr.normal == glm::vec3(0.0f, 1.0f, 0.0f));
 
         marcher::MarchParams capped = mp;
@@ -213,4 +214,46 @@ TEST_CASE("a refined hit on a kink of the SDF still has its surface's normal", "
             CHECK(glm::dot(tr.normal, ray.dir) < 0.0f);
         }
     CHECK(hits > 500);
+}
+
+TEST_CASE("refinement does not pass through a bump to the surface behind it", "[refine]") {
+    // A Perlin-displaced sphere marched with eps 1e-3: the march stops at t = 2.85874, 0.027
+    // before the ray enters a bump at t = 2.88596; the Newton step from there, 60 safe steps
+    // long, landed inside the sphere again behind the bump (t = 3.015) before the probes.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "perlin_sphere", "radius": 1, "amplitude": 0.3, "frequency": 8, "octaves": 6, "material": "white"}])");
+    marcher::MarchParams mp = marcher::precise_preset().march;
+    mp.eps = 1e-3f;
+    const marcher::Ray ray{{-0x1.5ed46cp+0f, 0x1.155cap+1f, 0x1.830f42p+1f},
+                           {0x1.5462f4p-2f, -0x1.2fe3bep-1f, -0x1.7745bap-1f}};
+    const marcher::Hit h = marcher::march(*prog, mp, ray);
+    REQUIRE(h.hit);
+    const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+    CAPTURE(h.t, tr.t);
+    // the first crossing: no point between the hit and the refined t is inside
+    for (int k = 1; k < 64; ++k) {
+        const float m = h.t + (tr.t - h.t) * float(k) / 64.0f;
+        CHECK(marcher::evaluate(*prog, ray.origin + m * ray.dir).d > 0.0f);
+    }
+    // the bump's entry, or (its entry lying at the window's edge) the march's own t
+    CHECK((tr.t == h.t || std::abs(tr.t - 2.88596f) < 1e-4f));
+}
+
+TEST_CASE("a march hit exactly on a kink (d == 0) takes its normal from just before it",
+          "[refine]") {
+    // A scaled pyramid, whose faces are unsigned distances outside it: this ray's march lands
+    // on d == 0 exactly, where |x| has no gradient.
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "pyramid", "base": 1.2, "height": 1, "transform": {"translate": [-0.8, -0.5, 0], "rotate": [0, 20, 0], "scale": 1.7}, "material": "white"}])");
+    const marcher::Ray ray{{0x1.3c175p+0f, 0x1.6e74b8p+1f, 0x1.e681p+1f},
+                           {-0x1.82f13ap-2f, -0x1.1054d8p-1f, -0x1.84017cp-1f}};
+    for (const bool refine : {true, false}) {
+        marcher::MarchParams mp = marcher::precise_preset().march;
+        mp.refine = refine;
+        const marcher::Trace tr = marcher::trace(*prog, mp, ray);
+        CAPTURE(refine, tr.t, tr.normal.x, tr.normal.y, tr.normal.z);
+        REQUIRE(tr.hit);
+        CHECK(glm::length(tr.normal) == Approx(1.0f).margin(1e-6));
+        CHECK(glm::dot(tr.normal, ray.dir) < 0.0f);
+    }
 }
