@@ -7,16 +7,16 @@
 // search is confined to a window of kRefineWindow max(eps(t), d) / cos theta beyond the hit
 // (cos theta taken no smaller than kMinIncidence): as far along the ray as the march's own
 // tolerance reaches, where what lies closer to the surface than eps could not be told apart
-// from it by the march either. Within it, Newton steps forward from the last point known outside, never
-// shorter than the plain sphere-tracing step d (which cannot pass a surface), until one lands
+// from it by the march either. Within it, Newton steps forward from the last point known outside,
+// never shorter than the plain sphere-tracing step d (which cannot pass a surface), until one lands
 // inside: the sign change brackets the zero. A Newton step longer than d is not certified (a
 // thin part of a surface could lie in it, which no finite set of samples can rule out near an
 // oblique surface's zero), so where the zero lies more than two safe steps beyond the hit,
 // probes at the quarters of the way look for the ray inside before it and search again there;
 // what the window can still pass is thinner than a quarter of it. A ray that leaves the window
 // still outside (one grazing a surface it never enters, a near miss that the march counts as a
-// hit) keeps the march's t, so refinement cannot carry a near miss on to a surface behind. Inside the bracket,
-// Newton steps that leave it are replaced by bisection, so the iteration converges,
+// hit) keeps the march's t, so refinement cannot carry a near miss on to a surface behind. Inside
+// the bracket, Newton steps that leave it are replaced by bisection, so the iteration converges,
 // quadratically where the surface is smooth.
 //
 // A hit the march found inside (d <= 0: the paper preset's minimum step) is bracketed by the
