@@ -207,7 +207,7 @@ add_test(NAME validate_canonical_scenes_precise
 set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
 # boxes.json: 4 % of its hits lie beyond t = 100 toward the horizon (none was marched before the
 # precise preset lost its t_max), where the float ray's direction (resolution 6e-8 rad) moves a
-# grazing hit's depth by about t 6e-8 / tan(elevation): p99 |dZ| 3.4e-4 of the extent, while its
+# grazing hit's depth by about t 6e-8 / tan(elevation): p99 |dZ| 2.0e-4 of the extent, while its
 # hits within t < 10 agree to p99 1.4e-6 (2.8e-7 of the extent).
 add_test(NAME validate_boxes_precise
          COMMAND marchlab validate scenes/boxes.json --width 512 --height 512 --preset precise
