@@ -7,9 +7,6 @@
 
 namespace marcher {
 
-// Every parameter of the march. Printed into every result file that depends on it. (What is
-// built into the Program, bounding spheres and clipping regions, is compile_options.h's; the
-// presets that set both are preset.h's.)
 // How a hit's normal is computed: from the exact gradient by forward-mode automatic
 // differentiation (one evaluation, eval_gradient.h), or by central differences of the SDF with
 // step normal_h (six evaluations; the paper's method).
@@ -18,6 +15,9 @@ enum class Normals : unsigned char { Ad, Central };
 // No limit on t: rays march until they leave the clipping regions or run out of steps.
 inline constexpr float kNoLimit = INFINITY;
 
+// Every parameter of the march. Printed into every result file that depends on it. (What is
+// built into the Program, bounding spheres and clipping regions, is compile_options.h's; the
+// presets that set both are preset.h's.)
 struct MarchParams {
     float eps = 1e-5f;        // hit when d < eps(t) (this includes d < 0: stepped inside)
     float min_step = 0.0f;    // each step advances t by max(omega d, min_step)
