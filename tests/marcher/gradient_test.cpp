@@ -310,9 +310,12 @@ TEST_CASE("every other leaf and combinator agrees with central differences", "[g
         {"Perlin sphere", R"([{"type": "perlin_sphere", "radius": 1, "amplitude": 0.15,
            "frequency": 3, "octaves": 4, "material": "white", "transform": {"translate": [0.1, 0, 0]}}])",
          vec3(-1.5f), vec3(1.5f), 2e-3f, 1e-3, 300},
+        // 1e-2: the estimator amplifies float rounding through its iteration; the worst point
+        // is 7e-4 off with GCC 12 but 5.3e-3 with clang 14 (the sanitizer build), whose
+        // rounding of the same expressions differs
         {"Mandelbulb", R"([{"type": "mandelbulb", "power": 8, "iterations": 10, "bailout": 2,
            "material": "white", "transform": {"rotate": [20, 0, 0]}}])",
-         vec3(-1.1f), vec3(1.1f), 3e-4f, 2e-3, 200},
+         vec3(-1.1f), vec3(1.1f), 3e-4f, 1e-2, 200},
         {"smooth union", R"([{"type": "smooth_union", "k": 0.4, "material": "white", "children": [
            {"type": "sphere", "radius": 0.6, "transform": {"translate": [-0.35, 0, 0]}},
            {"type": "box", "half_extents": [0.3, 0.4, 0.3], "transform": {"translate": [0.4, 0.3, 0], "rotate": [0, 0, 20]}}]}])",
