@@ -29,14 +29,23 @@ MARCH_HD inline scalar_of<V3> sdBox(V3 p, glm::vec3 b) {
     return math::length(math::max(q, 0.0f)) + math::min(math::max(q.x, math::max(q.y, q.z)), 0.0f);
 }
 
-// Distance from p to the segment ab, in 2D or 3D (p a point of that dimension, float or Dual).
-// Exact, Lipschitz 1.
-template <class V, glm::length_t N, glm::qualifier Q>
-MARCH_HD MARCH_INLINE scalar_of<V> udSegment(V p, glm::vec<N, float, Q> a,
-                                             glm::vec<N, float, Q> b) {
-    const V pa = p - a;
-    const glm::vec<N, float, Q> ba = b - a;
-    const scalar_of<V> h = math::clamp(math::dot(pa, ba) / glm::dot(ba, ba), 0.0f, 1.0f);
+// Distance from p to the segment ab (2D). Exact, Lipschitz 1. (Two functions, not one template
+// over the dimension: forced inline in the prism's lane loop, as the merged one was, GCC 12
+// stops vectorising that loop, 5.6x slower batched: results/perf/.)
+template <Real2 V2>
+MARCH_HD inline scalar_of<V2> udSegment(V2 p, glm::vec2 a, glm::vec2 b) {
+    const V2 pa = p - a;
+    const glm::vec2 ba = b - a;
+    const scalar_of<V2> h = math::clamp(math::dot(pa, ba) / glm::dot(ba, ba), 0.0f, 1.0f);
+    return math::length(pa - h * ba);
+}
+
+// Distance from p to the segment ab (3D). Exact, Lipschitz 1.
+template <Real3 V3>
+MARCH_HD MARCH_INLINE scalar_of<V3> udSegment(V3 p, glm::vec3 a, glm::vec3 b) {
+    const V3 pa = p - a;
+    const glm::vec3 ba = b - a;
+    const scalar_of<V3> h = math::clamp(math::dot(pa, ba) / glm::dot(ba, ba), 0.0f, 1.0f);
     return math::length(pa - h * ba);
 }
 
