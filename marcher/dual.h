@@ -388,11 +388,11 @@ MARCH_HD inline Dual dot(DualVec3 a, DualVec3 b) {
                                               (a.y.g * b.y.v + a.y.v * b.y.g) +
                                               (a.z.g * b.z.v + a.z.v * b.z.g)};
 }
-MARCH_HD inline Dual length(DualVec2 a) {
+MARCH_HD MARCH_INLINE Dual length(DualVec2 a) {
     const float v = glm::length(value(a));
     return {v, v > 0.0f ? (a.x.v * a.x.g + a.y.v * a.y.g) / v : glm::vec3(0.0f)};
 }
-MARCH_HD inline Dual length(DualVec3 a) {
+MARCH_HD MARCH_INLINE Dual length(DualVec3 a) {
     const float v = glm::length(value(a));
     return {v, v > 0.0f ? (a.x.v * a.x.g + a.y.v * a.y.g + a.z.v * a.z.g) / v : glm::vec3(0.0f)};
 }

@@ -65,18 +65,36 @@ inline void combine_lanes(float k, int n, float* __restrict ad, int* __restrict 
     }
 }
 
-// d[i], leaf[i] = evaluate(prog, point i) for i < n <= kBatch.
+// One stack level of the float interpreter: each lane's distance and leaf.
+struct DistanceLanes {
+    alignas(64) float v[kBatch];
+    alignas(64) int leaf[kBatch];
+
+    void set_far(int i) { v[i] = kFarAway, leaf[i] = -1; }
+    template <Op op>
+    void eval_leaf(const Program& prog, const Instr& in, int index, const PointBatch& pts, int n) {
+        leaf_lanes<op>(prog, in, index, pts, n, v, leaf);
+    }
+    template <Op op>
+    void combine(float k, int n, const DistanceLanes& b) {
+        combine_lanes<op>(k, n, v, leaf, b.v, b.leaf);
+    }
+};
+
+// The batched interpreter, generic over a stack level's lanes (DistanceLanes here,
+// eval_batch_gradient.h's GradientLanes): stack[0] holds the result of lane i < n <= kBatch.
+// Lanes gives `v` and `leaf` arrays, set_far(i), eval_leaf<op> and combine<op>.
 //
 // A Bound skips its subtree when every lane may skip it. When only some may, the subtree is
 // evaluated for all and those lanes' results are replaced by the skip value afterwards, so
 // each lane still gets exactly what evaluate() gives its point.
-inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, float* d, int* leaf) {
+template <class Lanes>
+inline void interpret_batch(const Program& prog, const PointBatch& pts, int n,
+                            Lanes (&stack)[kMaxStack]) {
     if (prog.count == 0) {
-        for (int i = 0; i < n; ++i) d[i] = kFarAway, leaf[i] = -1;
+        for (int i = 0; i < n; ++i) stack[0].set_far(i);
         return;
     }
-    alignas(64) float sd[kMaxStack][kBatch];
-    alignas(64) int sl[kMaxStack][kBatch];
     struct Pending { // a partly skipped subtree: its last instruction and the lanes that skip
         int last;
         bool skip[kBatch];
@@ -88,9 +106,9 @@ inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, fl
         const Instr& in = prog.code[c];
         if (in.op == Op::Bound) {
             Pending& pd = pending[np];
-            const int skipping = bound_lanes(in, pts, n, sd[sp - 1], pd.skip);
+            const int skipping = bound_lanes(in, pts, n, stack[sp - 1].v, pd.skip);
             if (skipping == n) {
-                for (int i = 0; i < n; ++i) sd[sp][i] = kFarAway, sl[sp][i] = -1;
+                for (int i = 0; i < n; ++i) stack[sp].set_far(i);
                 ++sp;
                 c += in.skip;
             } else if (skipping > 0) {
@@ -101,21 +119,27 @@ inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, fl
         }
         if (is_leaf(in.op)) {
             dispatch(in.op, [&]<Op op>() {
-                if constexpr (is_leaf(op)) leaf_lanes<op>(prog, in, c, pts, n, sd[sp], sl[sp]);
+                if constexpr (is_leaf(op)) stack[sp].template eval_leaf<op>(prog, in, c, pts, n);
             });
             ++sp;
         } else {
             --sp;
             dispatch(in.op, [&]<Op op>() {
                 if constexpr (is_combinator(op))
-                    combine_lanes<op>(in.param.x, n, sd[sp - 1], sl[sp - 1], sd[sp], sl[sp]);
+                    stack[sp - 1].template combine<op>(in.param.x, n, stack[sp]);
             });
         }
         for (; np > 0 && pending[np - 1].last == c; --np)
             for (int i = 0; i < n; ++i)
-                if (pending[np - 1].skip[i]) sd[sp - 1][i] = kFarAway, sl[sp - 1][i] = -1;
+                if (pending[np - 1].skip[i]) stack[sp - 1].set_far(i);
     }
-    for (int i = 0; i < n; ++i) d[i] = sd[0][i], leaf[i] = sl[0][i];
+}
+
+// d[i], leaf[i] = evaluate(prog, point i) for i < n <= kBatch.
+inline void evaluate_batch(const Program& prog, const PointBatch& pts, int n, float* d, int* leaf) {
+    DistanceLanes stack[kMaxStack];
+    interpret_batch(prog, pts, n, stack);
+    for (int i = 0; i < n; ++i) d[i] = stack[0].v[i], leaf[i] = stack[0].leaf[i];
 }
 
 } // namespace marcher

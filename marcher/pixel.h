@@ -46,26 +46,30 @@ MARCH_HD inline MarchParams params_for_frame(MarchParams mp, const Frame& f) {
 }
 
 // A hit's surface point: t refined to the SDF's zero when asked (refine.h), the leaf there,
-// and, with AD normals, the normal from the gradient of the same evaluation. Returns whether
-// the normal is still to be estimated by central differences at tr.t (Normals::Central), which
-// the batched tracer does in batches.
-MARCH_HD inline bool resolve_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
-                                 const Hit& h, Trace& tr) {
+// and, with AD normals, the normal from the gradient of the same evaluation. resolve_hit does it
+// all for one ray; the batched tracer runs hit_needs_refiner's refiners in batches and
+// finishes each with finish_hit. Both return whether the normal is still to be estimated by
+// central differences at tr.t (Normals::Central), which the batched tracer does in batches.
+MARCH_HD inline void start_hit(const Hit& h, Trace& tr) {
     tr.hit = true, tr.t = h.t, tr.leaf = h.leaf;
-    if (!mp.refine && mp.normals == Normals::Central) return true;
-    GradSample at;
+}
+MARCH_HD inline bool hit_needs_refiner(const MarchParams& mp) {
+    return mp.refine || mp.normals == Normals::Ad;
+}
+MARCH_HD inline bool finish_hit(const MarchParams& mp, const RefinedHit& r, Trace& tr) {
     if (mp.refine) {
-        const RefinedHit r = refine_hit(prog, mp, ray, h);
         tr.t = r.t;
-        at = r.at;
-        if (at.leaf >= 0) tr.leaf = at.leaf;
-    } else {
-        at = detail::hit_gradient(prog, ray, h,
-                                  evaluate_with_gradient(prog, ray.origin + h.t * ray.dir));
+        if (r.at.leaf >= 0) tr.leaf = r.at.leaf;
     }
     if (mp.normals == Normals::Central) return true;
-    tr.normal = unit_normal(at.grad);
+    tr.normal = unit_normal(r.at.grad);
     return false;
+}
+MARCH_HD inline bool resolve_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
+                                 const Hit& h, Trace& tr) {
+    start_hit(h, tr);
+    if (!hit_needs_refiner(mp)) return true;
+    return finish_hit(mp, refine_hit(prog, mp, ray, h), tr);
 }
 
 MARCH_HD inline Trace trace(const Program& prog, const MarchParams& mp, const Ray& ray) {

@@ -56,8 +56,8 @@ MARCH_HD inline float float_spacing(float t) {
 }
 
 // Whether an evaluation is one the ray enters the surface at: d falls along the ray.
-MARCH_HD inline bool entering(const GradSample& s, const Ray& ray) {
-    return glm::dot(s.grad, ray.dir) < 0.0f;
+MARCH_HD inline bool entering(const GradSample& s, glm::vec3 dir) {
+    return glm::dot(s.grad, dir) < 0.0f;
 }
 
 // The normal's gradient. Where the zero lies on a kink of the SDF (an unsigned distance |x|
@@ -65,111 +65,212 @@ MARCH_HD inline bool entering(const GradSample& s, const Ray& ray) {
 // wrong side there, or zero; at the surface the ray enters d must fall along the ray, so where
 // the gradient at the zero says otherwise, the normal comes from `in`, the last point outside
 // where it did, a few float spacings before.
-MARCH_HD inline RefinedHit with_entering_normal(RefinedHit r, const GradSample& in,
-                                                const Ray& ray) {
-    if (!entering(r.at, ray)) r.at.grad = in.grad;
+MARCH_HD inline RefinedHit with_entering_normal(RefinedHit r, const GradSample& in, glm::vec3 dir) {
+    if (!entering(r.at, dir)) r.at.grad = in.grad;
     return r;
 }
 
-// Safeguarded Newton in [lo, hi] (outside at lo, inside at hi), from the evaluation s at t, one
-// of the two; `best` holds the smaller |d| of the two ends, `in` the last entering evaluation
-// outside.
-MARCH_HD inline RefinedHit bracketed_zero(const Program& prog, const Ray& ray, float lo, float hi,
-                                          float t, GradSample s, GradSample in, RefinedHit best) {
-    for (int i = 0; i < kMaxBracketSteps && s.d != 0.0f; ++i) {
-        if (hi - lo <= float_spacing(hi)) break;
-        const float slope = glm::dot(s.grad, ray.dir);
-        const float newton = slope != 0.0f ? t - s.d / slope : lo;
-        const float next = newton > lo && newton < hi ? newton : 0.5f * (lo + hi);
-        if (next == t) break;
-        t = next;
-        s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
-        if (s.d > 0.0f) {
-            lo = t;
-            if (entering(s, ray)) in = s;
-        } else {
-            hi = t;
+} // namespace detail
+
+// The refinement of one hit as a sequence of SDF evaluations that it asks for one at a time:
+// query_t() says where along the ray the next one is wanted, take() hands it over, until done().
+// Written so, one implementation serves the scalar path (refine_hit below, the CUDA kernel's),
+// which evaluates each query as it comes, and the batched tracer (trace_batch.cpp), which
+// evaluates the queries of many hits together: both take the same steps and get the same bits.
+//
+// The stages, in order:
+// - at the hit: the evaluation there. Its gradient gives the normal unless it is zero or does
+//   not fall along the ray (the hit landed on a kink, d == 0 on an unsigned face); then the
+//   normal comes from the last point before it that was outside, the next query.
+// - a hit found inside (d < 0, the paper preset's minimum step) is bracketed by that point;
+// - forward: Newton steps from the hit, never shorter than d, within the window, until one
+//   lands inside (the bracket), one rounds to nothing (converged from outside) or the ray leaves
+//   the window outside (a near miss: it keeps the march's t);
+// - bracket: safeguarded Newton in [lo, hi], bisection where a step leaves it;
+// - probes: a bracket found by a step longer than two safe ones is checked at the quarters of
+//   the way from the hit for a crossing before its zero (a thin part the step passed); the
+//   first probe found inside is bracketed from the hit, and that zero is the answer.
+//
+// With refine false only the first stage runs: the march's t with its normal (AD, unrefined).
+class HitRefiner {
+public:
+    HitRefiner() = default; // an unused lane of the batched tracer
+    MARCH_HD HitRefiner(const MarchParams& mp, const Ray& ray, const Hit& h, bool refine)
+        : dir_(ray.dir), eps_(mp.eps_at(h.t)), t_hit_(h.t), t_out_(h.t_out),
+          has_out_(h.d_out > 0.0f && h.t_out < h.t), refine_(refine), q_(h.t), t_(h.t) {}
+
+    MARCH_HD bool done() const { return stage_ == Stage::Done; }
+    // Where the next evaluation is wanted, and whether it needs the gradient (a probe needs only
+    // d; the d of evaluate_with_gradient is evaluate()'s, so either serves).
+    MARCH_HD float query_t() const { return q_; }
+    MARCH_HD bool query_needs_gradient() const { return stage_ != Stage::Probe; }
+    MARCH_HD RefinedHit result() const { return result_; }
+
+    MARCH_HD void take(const GradSample& e) {
+        switch (stage_) {
+        case Stage::AtHit:
+            return take_hit(e);
+        case Stage::AtOutside:
+            return take_outside(e);
+        case Stage::Forward:
+            return take_forward(e);
+        case Stage::Bracket:
+            return take_bracket(e);
+        case Stage::Probe:
+            return take_probe(e);
+        case Stage::AtProbe:
+            return take_at_probe(e);
+        case Stage::Done:
+            return;
         }
-        if (glm::abs(s.d) <= glm::abs(best.at.d)) best = {t, s, true};
     }
-    return with_entering_normal(best, in, ray);
-}
 
-} // namespace detail
+private:
+    enum class Stage : unsigned char { AtHit, AtOutside, Forward, Bracket, Probe, AtProbe, Done };
 
-namespace detail {
+    MARCH_HD void ask(Stage stage, float t) { stage_ = stage, q_ = t; }
+    MARCH_HD void finish(const RefinedHit& r) { stage_ = Stage::Done, result_ = r; }
 
-// The gradient a normal is taken from at the march's own hit: there, unless it is zero or does
-// not fall along the ray (the hit landed on a kink, d == 0 on an unsigned face), then at the
-// last point before it that was outside.
-MARCH_HD inline GradSample hit_gradient(const Program& prog, const Ray& ray, const Hit& h,
-                                        const GradSample& at) {
-    if (entering(at, ray) || !(h.d_out > 0.0f && h.t_out < h.t)) return at;
-    GradSample g = evaluate_with_gradient(prog, ray.origin + h.t_out * ray.dir);
-    g.d = at.d, g.leaf = at.leaf;
-    return g;
-}
-
-// Whether a bracket [a, b] found by a forward step holds a second crossing before its zero r:
-// probes at its quarters (only where r lies more than two safe steps beyond a, so a hit met
-// head-on costs nothing). Returns the first probe inside, or r.
-MARCH_HD inline float earlier_crossing(const Program& prog, const Ray& ray, float a, float d_a,
-                                       float r) {
-    if (!(r - a > 2.0f * d_a)) return r;
-    for (int k = 1; k <= 3; ++k) {
-        const float m = a + (r - a) * (0.25f * float(k));
-        if (evaluate_with_gradient(prog, ray.origin + m * ray.dir).d <= 0.0f) return m;
+    MARCH_HD void take_hit(const GradSample& e) {
+        hit_ = e;
+        keep_ = {t_hit_, e, e.d == 0.0f};
+        const bool normal_from_outside = !detail::entering(e, dir_) && has_out_;
+        const bool bracket_inside = refine_ && e.d < 0.0f && has_out_;
+        if (normal_from_outside || bracket_inside) return ask(Stage::AtOutside, t_out_);
+        after_hit();
     }
-    return r;
-}
-
-} // namespace detail
-
-// h: the march's hit (h.hit true) under mp. Returns the refined t and the evaluation there.
-MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
-                                      const Hit& h) {
-    float t = h.t;
-    GradSample s = evaluate_with_gradient(prog, ray.origin + t * ray.dir);
-    const RefinedHit keep{t, detail::hit_gradient(prog, ray, h, s), s.d == 0.0f};
-    if (s.d == 0.0f || !prog.all_bounds) return keep; // estimates are not refined (program.h)
-    if (s.d < 0.0f) { // found inside: the bracket is [the last point outside, the hit]
-        if (!(h.d_out > 0.0f && h.t_out < t)) return keep;
-        const GradSample out = evaluate_with_gradient(prog, ray.origin + h.t_out * ray.dir);
-        const RefinedHit best =
-            glm::abs(out.d) < -s.d ? RefinedHit{h.t_out, out, true} : RefinedHit{t, s, true};
-        return detail::bracketed_zero(prog, ray, h.t_out, t, t, s, out, best);
+    MARCH_HD void take_outside(const GradSample& out) {
+        if (!detail::entering(hit_, dir_)) keep_.at.grad = out.grad; // d and leaf stay the hit's
+        if (refine_ && hit_.d < 0.0f) { // found inside: the bracket is [t_out, the hit]
+            const RefinedHit best = glm::abs(out.d) < -hit_.d ? RefinedHit{t_out_, out, true}
+                                                              : RefinedHit{t_hit_, hit_, true};
+            return bracket(t_out_, t_hit_, hit_, out, best, false);
+        }
+        after_hit();
     }
-    if (!detail::entering(s, ray)) return keep; // not approaching the surface here
-    // The window: the march's reach along the ray, from eps(t) or, for a hit accepted because
-    // its step could not move t (far out, d up to half a float spacing), from d itself.
-    const float end = t + kRefineWindow * glm::max(mp.eps_at(t), s.d) /
-                              glm::max(-glm::dot(s.grad, ray.dir), kMinIncidence);
-    const float t0 = t, d0 = s.d;
-    GradSample in = s; // the last entering evaluation outside
-    for (int i = 0; i < kMaxForwardSteps; ++i) {
-        const float slope = glm::dot(in.grad, ray.dir);
-        const float newton = t - s.d / slope; // along the last entering slope
-        const float next = glm::min(glm::max(newton, t + s.d), end);
-        if (next <= t) // the step rounds to nothing: converged from outside
-            return detail::with_entering_normal({t, s, i > 0}, in, ray);
-        const GradSample n = evaluate_with_gradient(prog, ray.origin + next * ray.dir);
+    MARCH_HD void after_hit() {
+        const GradSample& s = hit_;
+        if (!refine_ || s.d <= 0.0f || !detail::entering(s, dir_)) return finish(keep_);
+        // The window: the march's reach along the ray, from eps(t) or, for a hit accepted because
+        // its step could not move t (far out, d up to half a float spacing), from d itself.
+        end_ = t_hit_ + kRefineWindow * glm::max(eps_, s.d) /
+                            glm::max(-glm::dot(s.grad, dir_), kMinIncidence);
+        s_ = s, in_ = s, step_ = 0;
+        forward_next();
+    }
+
+    // Forward: the next Newton step along the last entering slope.
+    MARCH_HD void forward_next() {
+        if (step_ >= kMaxForwardSteps) return finish(keep_);
+        const float newton = t_ - s_.d / glm::dot(in_.grad, dir_);
+        const float next = glm::min(glm::max(newton, t_ + s_.d), end_);
+        if (next <= t_) // the step rounds to nothing: converged from outside
+            return finish(detail::with_entering_normal({t_, s_, step_ > 0}, in_, dir_));
+        ask(Stage::Forward, next);
+    }
+    MARCH_HD void take_forward(const GradSample& n) {
         if (n.d <= 0.0f) {
             const RefinedHit best =
-                glm::abs(s.d) < -n.d ? RefinedHit{t, s, true} : RefinedHit{next, n, true};
-            const RefinedHit r = detail::bracketed_zero(prog, ray, t, next, next, n, in, best);
-            // A Newton step longer than the safe one could have passed a thin part of the
-            // surface; where a probe finds the ray inside before the zero, the zero is sought
-            // again from the hit to that probe (bisection first, as the bracket is [t0, m]).
-            const float m = detail::earlier_crossing(prog, ray, t0, d0, r.t);
-            if (m == r.t) return r;
-            const GradSample sm = evaluate_with_gradient(prog, ray.origin + m * ray.dir);
-            return detail::bracketed_zero(prog, ray, t0, m, m, sm, keep.at, {m, sm, true});
+                glm::abs(s_.d) < -n.d ? RefinedHit{t_, s_, true} : RefinedHit{q_, n, true};
+            return bracket(t_, q_, n, in_, best, true);
         }
-        t = next, s = n;
-        if (detail::entering(s, ray)) in = s;
-        if (t >= end) break; // left the window outside: no crossing within the march's reach
+        t_ = q_, s_ = n;
+        if (detail::entering(s_, dir_)) in_ = s_;
+        if (t_ >= end_) return finish(keep_); // left the window outside: no crossing in reach
+        ++step_;
+        forward_next();
     }
-    return keep;
+
+    // Bracket: outside at lo, inside at hi, s the evaluation at the end t (hi); `best` holds the
+    // smaller |d| of the two ends, `in` the last entering evaluation outside. Then the probes,
+    // where the bracket came from a forward step.
+    MARCH_HD void bracket(float lo, float hi, const GradSample& s, const GradSample& in,
+                          const RefinedHit& best, bool then_probe) {
+        lo_ = lo, hi_ = hi, t_ = hi, s_ = s, in_ = in, best_ = best, step_ = 0;
+        then_probe_ = then_probe;
+        bracket_next();
+    }
+    MARCH_HD void bracket_next() {
+        if (step_ < kMaxBracketSteps && s_.d != 0.0f && hi_ - lo_ > detail::float_spacing(hi_)) {
+            const float slope = glm::dot(s_.grad, dir_);
+            const float newton = slope != 0.0f ? t_ - s_.d / slope : lo_;
+            const float next = newton > lo_ && newton < hi_ ? newton : 0.5f * (lo_ + hi_);
+            if (next != t_) return ask(Stage::Bracket, next);
+        }
+        const RefinedHit r = detail::with_entering_normal(best_, in_, dir_);
+        if (then_probe_) return probe_first(r);
+        finish(r);
+    }
+    MARCH_HD void take_bracket(const GradSample& e) {
+        t_ = q_, s_ = e;
+        if (e.d > 0.0f) {
+            lo_ = t_;
+            if (detail::entering(e, dir_)) in_ = e;
+        } else {
+            hi_ = t_;
+        }
+        if (glm::abs(e.d) <= glm::abs(best_.at.d)) best_ = {t_, e, true};
+        ++step_;
+        bracket_next();
+    }
+
+    // Probes at the quarters of [the hit, r.t], only where r lies more than two safe steps
+    // beyond the hit, so a hit met head-on costs nothing.
+    MARCH_HD void probe_first(const RefinedHit& r) {
+        result_ = r;
+        if (!(r.t - t_hit_ > 2.0f * hit_.d)) return finish(r);
+        step_ = 1;
+        ask(Stage::Probe, probe_at(1));
+    }
+    MARCH_HD float probe_at(int k) const {
+        return t_hit_ + (result_.t - t_hit_) * (0.25f * float(k));
+    }
+    MARCH_HD void take_probe(const GradSample& e) {
+        if (e.d <= 0.0f) // its gradient, to bracket from (a probe that rounded onto r is r)
+            return q_ == result_.t ? finish(result_) : ask(Stage::AtProbe, q_);
+        if (++step_ > 3) return finish(result_);
+        ask(Stage::Probe, probe_at(step_));
+    }
+    // The zero is sought again from the hit to the probe (bisection first: [t_hit, m]).
+    MARCH_HD void take_at_probe(const GradSample& e) {
+        bracket(t_hit_, q_, e, keep_.at, {q_, e, true}, false);
+    }
+
+    glm::vec3 dir_;
+    float eps_, t_hit_, t_out_;
+    bool has_out_, refine_;
+    Stage stage_ = Stage::AtHit;
+    bool then_probe_ = false;
+    int step_ = 0;
+    float q_;          // the query's t
+    float t_;          // the last point evaluated, forward or in the bracket
+    float end_ = 0.0f; // the window's end
+    float lo_ = 0.0f, hi_ = 0.0f;
+    GradSample hit_{}, s_{}, in_{};
+    RefinedHit keep_{}, best_{}, result_{};
+};
+
+// The refiner of hit h (h.hit true) under mp: refining where mp asks for it and the program's
+// distances are bounds (estimates are not refined, program.h), else the first stage only.
+MARCH_HD inline HitRefiner refiner_for(const Program& prog, const MarchParams& mp, const Ray& ray,
+                                       const Hit& h) {
+    return HitRefiner(mp, ray, h, mp.refine && prog.all_bounds);
+}
+
+// The refined t and the evaluation there, one evaluation per query, as it comes.
+MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
+                                      const Hit& h) {
+    HitRefiner r = refiner_for(prog, mp, ray, h);
+    while (!r.done()) {
+        const glm::vec3 p = ray.origin + r.query_t() * ray.dir;
+        if (r.query_needs_gradient()) {
+            r.take(evaluate_with_gradient(prog, p));
+        } else {
+            const Sample s = evaluate(prog, p);
+            r.take({s.d, glm::vec3(0.0f), s.leaf});
+        }
+    }
+    return r.result();
 }
 
 } // namespace marcher

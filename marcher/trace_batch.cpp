@@ -1,6 +1,6 @@
 #include "marcher/trace_batch.h"
 
-#include "marcher/eval_batch.h"
+#include "marcher/eval_batch_gradient.h"
 
 #include <vector>
 
@@ -55,14 +55,53 @@ void march_all(const Program& prog, const MarchParams& mp, const Ray* rays, int 
     }
 }
 
-// Phase 2: each hit resolved as trace() resolves it (refined, AD normal); returns the rays whose
-// normals are still to be estimated by central differences.
+// Phase 2: every hit's surface point as trace() resolves it (refined, AD normal), with the
+// refiners of up to kBatch hits advanced together: one batched gradient evaluation a round
+// (a probe's query, which needs only d, gets the gradient too). Returns the rays whose normals
+// are still to be estimated by central differences.
 std::vector<int>& resolve_all(const Program& prog, const MarchParams& mp, const Ray* rays, int n,
                               const Hit* hits, Trace* out) {
     thread_local std::vector<int> central;
     central.clear();
-    for (int i = 0; i < n; ++i)
-        if (out[i].hit && resolve_hit(prog, mp, rays[i], hits[i], out[i])) central.push_back(i);
+    int lane_ray[kBatch];
+    HitRefiner lane[kBatch];
+    PointBatch pts;
+    GradSample at[kBatch];
+    int active = 0, next = 0;
+
+    auto refill = [&] {
+        for (; active < kBatch && next < n; ++next) {
+            if (!out[next].hit) continue;
+            start_hit(hits[next], out[next]);
+            if (!hit_needs_refiner(mp)) {
+                central.push_back(next);
+                continue;
+            }
+            lane_ray[active] = next, lane[active] = refiner_for(prog, mp, rays[next], hits[next]);
+            ++active;
+        }
+    };
+    refill();
+    while (active > 0) {
+        for (int i = 0; i < active; ++i) {
+            const Ray& r = rays[lane_ray[i]];
+            const glm::vec3 p = r.origin + lane[i].query_t() * r.dir;
+            pts.x[i] = p.x, pts.y[i] = p.y, pts.z[i] = p.z;
+        }
+        evaluate_batch_with_gradient(prog, pts, active, at);
+        int kept = 0;
+        for (int i = 0; i < active; ++i) {
+            lane[i].take(at[i]);
+            if (!lane[i].done()) {
+                lane_ray[kept] = lane_ray[i], lane[kept] = lane[i];
+                ++kept;
+            } else if (finish_hit(mp, lane[i].result(), out[lane_ray[i]])) {
+                central.push_back(lane_ray[i]);
+            }
+        }
+        active = kept;
+        refill();
+    }
     return central;
 }
 
