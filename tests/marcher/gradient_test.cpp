@@ -5,6 +5,7 @@
 // program for everything else, and evaluate() itself for the value and the leaf, which must
 // match bit for bit.
 #include "marcher/dual.h"
+#include "marcher/eval_batch_gradient.h"
 #include "marcher/eval_gradient.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_files.h"
@@ -13,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -397,7 +399,9 @@ TEST_CASE("a skipped Bound's subtree is kFarAway with zero gradient, as in evalu
     check_gradient(g.grad, dvec3(0.0), 0.0);
 }
 
-TEST_CASE("on every canonical scene, value and leaf are evaluate()'s bit for bit", "[gradient]") {
+TEST_CASE("on every canonical scene, value and leaf are evaluate()'s bit for bit, and the "
+          "batched gradient is the scalar one's",
+          "[gradient]") {
     // Points along rays from the camera, marched by plain sphere tracing toward the surfaces
     // (most of them close to a surface, where normals are taken), and uniform points around
     // the look-at point; each scene compiled with and without bounding spheres.
@@ -442,8 +446,37 @@ TEST_CASE("on every canonical scene, value and leaf are evaluate()'s bit for bit
                     non_finite += !(std::isfinite(got.grad.x) && std::isfinite(got.grad.y) &&
                                     std::isfinite(got.grad.z));
                 }
+                // The batched interpreter, in batches of every size up to kBatch (a Bound that
+                // some lanes skip and others do not included), against the scalar one.
+                int batch_mismatched = 0;
+                for (size_t first = 0, n = 1; first < points.size(); first += n) {
+                    n = std::min<size_t>(1 + (first * 7) % marcher::kBatch, points.size() - first);
+                    marcher::PointBatch pts;
+                    for (size_t i = 0; i < n; ++i) {
+                        pts.x[i] = points[first + i].x, pts.y[i] = points[first + i].y;
+                        pts.z[i] = points[first + i].z;
+                    }
+                    marcher::GradSample got[marcher::kBatch];
+                    marcher::evaluate_batch_with_gradient(*prog, pts, int(n), got);
+                    for (size_t i = 0; i < n; ++i) {
+                        const marcher::GradSample want =
+                            marcher::evaluate_with_gradient(*prog, points[first + i]);
+                        if (bits(got[i].d) != bits(want.d) || got[i].leaf != want.leaf ||
+                            bits(got[i].grad.x) != bits(want.grad.x) ||
+                            bits(got[i].grad.y) != bits(want.grad.y) ||
+                            bits(got[i].grad.z) != bits(want.grad.z)) {
+                            if (++batch_mismatched <= 3) {
+                                const vec3 p = points[first + i];
+                                CAPTURE(p.x, p.y, p.z, got[i].d, want.d, got[i].grad.x, want.grad.x,
+                                        got[i].leaf, want.leaf);
+                                FAIL_CHECK("batched gradient differs from the scalar one");
+                            }
+                        }
+                    }
+                }
                 CAPTURE(points.size());
                 CHECK(mismatched == 0);
+                CHECK(batch_mismatched == 0);
                 CHECK(non_finite == 0);
             }
         }
