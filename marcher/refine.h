@@ -257,15 +257,23 @@ MARCH_HD inline HitRefiner refiner_for(const Program& prog, const MarchParams& m
     return HitRefiner(mp, ray, h, mp.refine && prog.all_bounds);
 }
 
-// The refined t and the evaluation there, one evaluation per query, as it comes.
+// Evaluations a refinement asked for: with the gradient, and of d alone (the probes).
+struct RefineCount {
+    long long gradient = 0, value = 0;
+};
+
+// The refined t and the evaluation there, one evaluation per query, as it comes; counted into
+// *count where one is given (the speedup table's work model).
 MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
-                                      const Hit& h) {
+                                      const Hit& h, RefineCount* count = nullptr) {
     HitRefiner r = refiner_for(prog, mp, ray, h);
     while (!r.done()) {
         const glm::vec3 p = ray.origin + r.query_t() * ray.dir;
         if (r.query_needs_gradient()) {
+            if (count) ++count->gradient;
             r.take(evaluate_with_gradient(prog, p));
         } else {
+            if (count) ++count->value;
             const Sample s = evaluate(prog, p);
             r.take({s.d, glm::vec3(0.0f), s.leaf});
         }

@@ -128,16 +128,22 @@ std::string to_markdown(const Report& r) {
         for (const auto& g : s.gpu) row(&g);
     }
     o << "\n## FP32 work\n\n"
-      << "Work = SDF evaluations (march steps of every colour ray + 6 normal probes per hit) x "
-      << r.flops_per_evaluation
+      << "Work = SDF evaluations x " << r.flops_per_evaluation
       << " flops per evaluation (experiments/speedup/work_count.h: a static count per Program "
-         "instruction).\n\n"
-      << "| Resolution | rays | march evaluations | hits | evaluations | GFLOP |\n"
-      << "|---|---|---|---|---|---|\n";
+         "instruction). Evaluations: the march steps of every colour ray, plus each hit's "
+         "surface work as the march parameters do it: gradient evaluations (hit refinement and "
+         "AD normals), each counted as "
+      << speedup::kGradientEvaluationCost
+      << " evaluations (the value and three tangent components), and evaluations of d alone "
+         "(the refinement's probes; 6 per hit for central-difference normals).\n\n"
+      << "| Resolution | rays | march evaluations | hits | gradient evaluations | d-only "
+         "evaluations | evaluations | GFLOP |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : r.sizes)
         o << "| " << s.size << "x" << s.size << " | " << s.work.rays << " | "
-          << s.work.march_evaluations << " | " << s.work.hits << " | " << s.work.evaluations()
-          << " | " << fmt("%.3f", gflop(r, s)) << " |\n";
+          << s.work.march_evaluations << " | " << s.work.hits << " | "
+          << s.work.gradient_evaluations << " | " << s.work.probe_evaluations << " | "
+          << s.work.evaluations() << " | " << fmt("%.3f", gflop(r, s)) << " |\n";
     o << "\nFP32 peak: "
       << (r.fp32_peak_gflops > 0.0 ? fmt("%.0f GFLOP/s", r.fp32_peak_gflops)
                                    : std::string("unknown (no GPU)"))
@@ -182,6 +188,9 @@ nlohmann::json to_json(const Report& r) {
                           {{"rays", s.work.rays},
                            {"march_evaluations", s.work.march_evaluations},
                            {"hits", s.work.hits},
+                           {"gradient_evaluations", s.work.gradient_evaluations},
+                           {"probe_evaluations", s.work.probe_evaluations},
+                           {"gradient_evaluation_cost", speedup::kGradientEvaluationCost},
                            {"evaluations", s.work.evaluations()},
                            {"gflop", gflop(r, s)}}},
                          {"gpu", gpu}});

@@ -120,16 +120,25 @@ Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
         for (int y = r.begin(); y < r.end(); ++y)
             for (int x = 0; x < width; ++x)
                 for (int s = 0; s < frame.spp; ++s) {
-                    const marcher::Hit h =
-                        marcher::march(prog, mp, marcher::pixel_ray(frame, x, y, s));
+                    const marcher::Ray ray = marcher::pixel_ray(frame, x, y, s);
+                    const marcher::Hit h = marcher::march(prog, mp, ray);
                     w.rays += 1;
                     w.march_evaluations += h.steps;
-                    w.hits += h.hit ? 1 : 0;
+                    if (!h.hit) continue;
+                    w.hits += 1;
+                    if (marcher::hit_needs_refiner(mp)) {
+                        marcher::RefineCount c;
+                        marcher::refine_hit(prog, mp, ray, h, &c);
+                        w.gradient_evaluations += c.gradient, w.probe_evaluations += c.value;
+                    }
+                    if (mp.normals == marcher::Normals::Central) w.probe_evaluations += 6;
                 }
         return w;
     };
     auto sum = [](Work a, const Work& b) {
         a.rays += b.rays, a.march_evaluations += b.march_evaluations, a.hits += b.hits;
+        a.gradient_evaluations += b.gradient_evaluations;
+        a.probe_evaluations += b.probe_evaluations;
         return a;
     };
     return tbb::parallel_reduce(tbb::blocked_range<int>(0, height, 4), Work{}, rows, sum);

@@ -90,7 +90,22 @@ TEST_CASE("the work count's march evaluations equal the CPU renderer's steps", "
     // The five spheres cover a good part of the frame, not all of it.
     CHECK(w.hits > w.rays / 10);
     CHECK(w.hits < w.rays);
-    CHECK(w.evaluations() == w.march_evaluations + 6 * w.hits);
+    // The precise preset refines every hit and takes its normal from the gradient: at least one
+    // gradient evaluation a hit, and, on spheres met at most incidences, Newton's few more (the
+    // refiner's caps allow 1 + 8 + 32 + 4); no central-difference probes.
+    CHECK(w.gradient_evaluations >= w.hits);
+    CHECK(w.gradient_evaluations <= 8 * w.hits);
+    CHECK(w.probe_evaluations < w.hits);
+    CHECK(w.evaluations() == w.march_evaluations + w.probe_evaluations +
+                                 speedup::kGradientEvaluationCost * w.gradient_evaluations);
+
+    // Central differences on the march's hits: six evaluations of d a hit, nothing else.
+    marcher::MarchParams central = mp;
+    central.refine = false, central.normals = marcher::Normals::Central;
+    const speedup::Work c = speedup::count_work(*prog, central, s.image);
+    CHECK(c.hits == w.hits);
+    CHECK(c.gradient_evaluations == 0);
+    CHECK(c.probe_evaluations == 6 * c.hits);
 }
 
 TEST_CASE("timings summarise by median, min and max", "[speedup]") {
@@ -192,6 +207,7 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     s.serial_s.samples = {0.8, 0.9, 0.7}; // median 0.8 s
     s.parallel_s.samples = {0.4};
     s.work.rays = 1000, s.work.march_evaluations = 3'000'000, s.work.hits = 500'000;
+    s.work.gradient_evaluations = 500'000, s.work.probe_evaluations = 1'000'000; // 4 x 0.5 M + 1 M
     speedup::GpuRow g;
     g.block_x = 16, g.block_y = 4;
     g.kernel_ms.samples = {3.0, 1.0, 2.0}; // median 2 ms
@@ -203,8 +219,9 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     s.gpu.push_back(g);
     r.sizes.push_back(s);
 
-    // 6,000,000 evaluations x 50 flops = 0.3 GFLOP in 2 ms = 150 GFLOP/s, 15 % of the peak;
-    // 800 ms / 2 ms = 400x the serial CPU, 400 / 2 = 200x the parallel one.
+    // 3 M march + 1 M d-only + 4 x 0.5 M gradient = 6,000,000 evaluations x 50 flops = 0.3 GFLOP in
+    // 2 ms = 150 GFLOP/s, 15 % of the peak; 800 ms / 2 ms = 400x the serial CPU, 400 / 2 = 200x the
+    // parallel one.
     const std::string md = speedup::to_markdown(r);
     CAPTURE(md);
     CHECK(md.find("| 64x64 | 16x4 | 8 | 2.0000 [1.0000, 3.0000] | 0.800 | 0.400 | 400.0 | 200.0 "
