@@ -1,6 +1,8 @@
 // The CPU's batched SDF interpreter: the same postfix program evaluated at up to kBatch
 // points at once, structure-of-arrays. The opcode switch runs once per instruction per batch
 // instead of once per point. Every lane computes exactly what evaluate() computes for its point.
+// The interpreter is generic over a stack level's lanes: floats here, Dual numbers stored as
+// structure-of-arrays in eval_batch_gradient.h.
 //
 // What GCC 12 vectorises here (-O3 -march=native, -fopt-info-vec on trace_batch.cpp): the lane
 // loops of every combinator and of the Bound test, and those of six leaves (sphere, box,

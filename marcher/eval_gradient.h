@@ -1,7 +1,7 @@
 // The scene's signed distance and its exact gradient in one evaluation of the postfix program
 // (forward-mode automatic differentiation, marcher/dual.h). For normals and Newton-type hit
-// refinement: one call per hit, scalar, host and device; the CPU's batched interpreter
-// (eval_batch.h) stays float-only.
+// refinement (refine.h): scalar here, host and device; the CPU's batched tracer evaluates the
+// same at many points at once (eval_batch_gradient.h), bit for bit.
 //
 // The interpreter is evaluate()'s (eval.h), instruction for instruction: the same dispatch,
 // the same stack, the same eval_local and combine_op, instantiated for Dual. Comparisons of
