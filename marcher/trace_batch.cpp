@@ -63,8 +63,12 @@ std::vector<int>& resolve_all(const Program& prog, const MarchParams& mp, const 
                               const Hit* hits, Trace* out) {
     thread_local std::vector<int> central;
     central.clear();
-    int lane_ray[kBatch];
-    HitRefiner lane[kBatch];
+    // Refiners stay in their slots while active; lanes index them, so that finishing one moves
+    // an int, not a refiner.
+    HitRefiner pool[kBatch];
+    int ray_of[kBatch], free_slots[kBatch], lane[kBatch];
+    int free_count = kBatch;
+    for (int k = 0; k < kBatch; ++k) free_slots[k] = kBatch - 1 - k;
     PointBatch pts;
     GradSample at[kBatch];
     int active = 0, next = 0;
@@ -77,27 +81,29 @@ std::vector<int>& resolve_all(const Program& prog, const MarchParams& mp, const 
                 central.push_back(next);
                 continue;
             }
-            lane_ray[active] = next, lane[active] = refiner_for(prog, mp, rays[next], hits[next]);
-            ++active;
+            const int k = free_slots[--free_count];
+            pool[k] = refiner_for(prog, mp, rays[next], hits[next]);
+            ray_of[k] = next, lane[active++] = k;
         }
     };
     refill();
     while (active > 0) {
         for (int i = 0; i < active; ++i) {
-            const Ray& r = rays[lane_ray[i]];
-            const glm::vec3 p = r.origin + lane[i].query_t() * r.dir;
+            const Ray& r = rays[ray_of[lane[i]]];
+            const glm::vec3 p = r.origin + pool[lane[i]].query_t() * r.dir;
             pts.x[i] = p.x, pts.y[i] = p.y, pts.z[i] = p.z;
         }
         evaluate_batch_with_gradient(prog, pts, active, at);
         int kept = 0;
         for (int i = 0; i < active; ++i) {
-            lane[i].take(at[i]);
-            if (!lane[i].done()) {
-                lane_ray[kept] = lane_ray[i], lane[kept] = lane[i];
-                ++kept;
-            } else if (finish_hit(mp, lane[i].result(), out[lane_ray[i]])) {
-                central.push_back(lane_ray[i]);
+            const int k = lane[i];
+            pool[k].take(at[i]);
+            if (!pool[k].done()) {
+                lane[kept++] = k;
+                continue;
             }
+            if (finish_hit(mp, pool[k].result(), out[ray_of[k]])) central.push_back(ray_of[k]);
+            free_slots[free_count++] = k;
         }
         active = kept;
         refill();
