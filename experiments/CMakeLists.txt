@@ -29,10 +29,12 @@ if(MARCHLAB_MINIMAL)
   return()
 endif()
 
-add_library(marchlab_validate STATIC validate/compare.cpp validate/figures.cpp validate/report.cpp)
+# ray_rounding.cpp builds the marcher's own camera rays, to compare with the references'.
+add_library(marchlab_validate STATIC validate/compare.cpp validate/figures.cpp validate/ray_rounding.cpp
+  validate/report.cpp)
 target_include_directories(marchlab_validate PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(marchlab_validate PUBLIC marchlab_image_file marchlab_scenes marchlab_reference marchlab_run_info
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(marchlab_validate PUBLIC marchlab_image_file marchlab_scenes marchlab_reference marchlab_marcher
+                      marchlab_run_info nlohmann_json::nlohmann_json)
 
 add_subdirectory(sdfcheck)
 

@@ -150,6 +150,7 @@ target_link_libraries(render_tests PRIVATE marchlab_render)
 
 marchlab_test(experiments_tests experiments
   experiments/compare_test.cpp
+  experiments/ray_rounding_test.cpp
   experiments/report_test.cpp
   experiments/references_test.cpp
   experiments/cli_common_test.cpp
