@@ -41,22 +41,25 @@ nlohmann::json Comparison::to_json() const {
             {"within_bound_percent",
              within_bound_percent ? nlohmann::json(*within_bound_percent) : nlohmann::json()},
             {"bound_relative", tessellated ? j(bound_relative) : nlohmann::json()},
-            {"tessellation_relative", tessellated ? j(tessellation_relative) : nlohmann::json()}};
+            {"tessellation_relative", tessellated ? j(tessellation_relative) : nlohmann::json()},
+            {"ray_rounding", ray_rounding},
+            {"ray_shifted_hits", ray_rounding ? nlohmann::json(ray_shifted) : nlohmann::json()},
+            {"dz_ulps", ray_measured() ? j(dz_ulps) : nlohmann::json()},
+            {"dz_ray_relative", ray_measured() ? j(dz_ray_relative) : nlohmann::json()}};
 }
 
 Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
                    const std::vector<float>& b_depth_bound,
-                   const std::vector<float>& b_tessellation_bound) {
-    const auto fits = [&](const std::vector<float>& v) {
-        return v.empty() || v.size() == b.pixels();
-    };
+                   const std::vector<float>& b_tessellation_bound,
+                   const std::vector<RayRounding>& a_rounding) {
+    const auto fits = [&](const auto& v) { return v.empty() || v.size() == b.pixels(); };
     if (a.width != b.width || a.height != b.height || !a.has_aovs() || !b.has_aovs() ||
-        !fits(b_depth_bound) || !fits(b_tessellation_bound))
+        !fits(b_depth_bound) || !fits(b_tessellation_bound) || !fits(a_rounding))
         throw std::invalid_argument("compare: images differ in size or lack AOVs");
     Comparison c;
     c.pixels = (long long)a.pixels();
     c.extent = extent;
-    std::vector<double> dz, rel, ang, bound, tess;
+    std::vector<double> dz, rel, ang, bound, tess, ulps, ray_rel;
     long long within = 0;
     for (size_t i = 0; i < a.pixels(); ++i) {
         const bool ha = a.mask[i] > 0.5f, hb = b.mask[i] > 0.5f;
@@ -80,6 +83,12 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         if (!b_tessellation_bound.empty()) tess.push_back(double(b_tessellation_bound[i]) / extent);
         const glm::dvec3 na(a.normal[3 * i], a.normal[3 * i + 1], a.normal[3 * i + 2]);
         const glm::dvec3 nb(b.normal[3 * i], b.normal[3 * i + 1], b.normal[3 * i + 2]);
+        if (!a_rounding.empty())
+            if (const auto shift = depth_shift(a_rounding[i], nb, double(b.z[i]))) {
+                const double residual = std::abs(double(a.z[i]) - double(b.z[i]) - *shift);
+                ulps.push_back(residual / float_spacing(b.z[i]));
+                ray_rel.push_back(residual / extent);
+            }
         const double la = glm::length(na), lb = glm::length(nb);
         const double cosine =
             la > 0 && lb > 0 ? std::clamp(glm::dot(na, nb) / (la * lb), -1.0, 1.0) : -1.0;
@@ -93,6 +102,9 @@ Comparison compare(const image::AovImage& a, const image::AovImage& b, double ex
         c.bound_relative = spread(bound);
         c.tessellation_relative = spread(tess);
     }
+    c.ray_rounding = !a_rounding.empty();
+    c.ray_shifted = (long long)ulps.size();
+    c.dz_ulps = spread(ulps), c.dz_ray_relative = spread(ray_rel);
 
     c.psnr = image::compare_images(image::colour_of(a), image::colour_of(b), 1.0f, 1.0f).psnr;
     return c;

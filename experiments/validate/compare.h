@@ -2,7 +2,9 @@
 // only one hits, where both hit but different top-level surfaces (the id AOV), how far apart
 // their depths and normals are where both hit the same surface, and colour PSNR. When b is a
 // tessellated renderer (Blender), also how many of those hits lie within the depth error its
-// tessellation explains.
+// tessellation explains. When a is the marcher and compare() is given its ray rounding
+// (ray_rounding.h), also how far its depths are from b's once the shift that rounding its ray
+// to float explains is taken off: its error on its own ray.
 //
 // A pixel where a hits the table and b the floor behind it is a disagreement about what the
 // ray meets, as a one-sided hit is, not a depth error of either surface: counted apart
@@ -10,6 +12,7 @@
 // neither hides in the mask (both hit) nor swamps the depth statistics of every other pixel.
 #pragma once
 
+#include "experiments/validate/ray_rounding.h"
 #include "image/aov_image.h"
 #include "scenes/scene_desc.h"
 
@@ -47,9 +50,20 @@ struct Comparison {
     bool tessellated = false;
     std::optional<double> within_bound_percent;
     Spread bound_relative, tessellation_relative;
+    // a's ray rounding given (a is the marcher): over the same-surface hits with a first-order
+    // shift (depth_shift() from b's normal and depth; ray_shifted of them), the residual
+    // (Z_a - Z_b) - shift, as |residual| in float spacings of Z_b (float_spacing()) and as
+    // |residual| / extent. Both depths are floats within half a spacing of their exact values,
+    // so a marcher exact on its own ray still leaves up to about one spacing. Absent (null in
+    // to_json, empty cells in reports) without the rounding, and "n/a" with it but no shifted
+    // hit (!ray_measured()).
+    bool ray_rounding = false;
+    long long ray_shifted = 0;
+    Spread dz_ulps, dz_ray_relative;
 
     long long same_surface() const { return both - different_surface; }
     bool measured() const { return same_surface() > 0; } // dz, normal_deg and the bound are
+    bool ray_measured() const { return ray_rounding && ray_shifted > 0; } // dz_ulps, ...
     // Of all pixels, as the mask disagreement.
     double mask_disagreement_percent() const { return percent(only_a + only_b); }
     double different_surface_percent() const { return percent(different_surface); }
@@ -59,10 +73,12 @@ struct Comparison {
 
 // a and b: same size, both with AOVs; b_depth_bound and b_tessellation_bound: empty, or per
 // pixel the depth error that b's meshes explain, all told and by tessellation alone
-// (render::Outcome). Throws std::invalid_argument.
+// (render::Outcome); a_rounding: empty, or per pixel a's ray less b's (ray_rounding(), when a
+// is the marcher and b a reference). Throws std::invalid_argument.
 Comparison compare(const image::AovImage& a, const image::AovImage& b, double extent,
                    const std::vector<float>& b_depth_bound = {},
-                   const std::vector<float>& b_tessellation_bound = {});
+                   const std::vector<float>& b_tessellation_bound = {},
+                   const std::vector<RayRounding>& a_rounding = {});
 
 // The scene's size, which relative depth errors are divided by: the diagonal of the world-space
 // axis-aligned box around every bounded leaf of every surface (each leaf's local box, through

@@ -31,6 +31,8 @@ const Limit kLimits[] = {
      " %", true},
     {&Thresholds::max_dz_p99_relative, "max_dz_p99_relative", "--max-dz-p99", "p99 |dZ| / extent",
      "", true},
+    {&Thresholds::max_dz_ulps_p99, "max_dz_ulps_p99", "--max-dz-ulps-p99", "p99 |dZ - ray shift|",
+     " ulps", true},
     {&Thresholds::max_normal_p99_deg, "max_normal_p99_deg", "--max-normal-p99", "p99 normal error",
      "°", true},
     {&Thresholds::min_psnr_db, "min_psnr_db", "--min-psnr", "PSNR", " dB", false},
@@ -78,6 +80,7 @@ bool applies(const Limit& l, const Comparison& c) {
     if (k == "max_id_percent") return c.both > 0;
     if (k == "min_within_bound_percent") return c.tessellated && c.measured();
     if (k == "min_psnr_db") return !c.tessellated;
+    if (k == "max_dz_ulps_p99") return !c.tessellated && c.ray_measured();
     return !c.tessellated && c.measured(); // depth and normal
 }
 
@@ -143,6 +146,7 @@ std::vector<std::string> Thresholds::failures(const Comparison& c) const {
         return f;
     }
     check("max_dz_p99_relative", c.dz_relative.p99, "%.3g");
+    check("max_dz_ulps_p99", c.dz_ulps.p99, "%.3g");
     check("max_normal_p99_deg", c.normal_deg.p99, "%.3g");
     check("min_psnr_db", c.psnr, "%.3g");
     return f;
@@ -241,9 +245,12 @@ std::string Run::thresholds_text() const {
 }
 
 std::string Run::unapplied_text() const {
-    size_t exact = 0, meshes = 0;
+    size_t exact = 0, meshes = 0, rounded = 0;
     for (const auto& s : scenes)
-        for (const auto& p : s.pairs) (p.cmp.tessellated ? meshes : exact) += 1;
+        for (const auto& p : s.pairs) {
+            (p.cmp.tessellated ? meshes : exact) += 1;
+            rounded += !p.cmp.tessellated && p.cmp.ray_rounding;
+        }
     // Each given limit that judged nothing, grouped by why: the first of each group's words
     // follow its options.
     std::vector<std::pair<std::string, std::vector<std::string>>> groups;
@@ -262,6 +269,10 @@ std::string Run::unapplied_text() const {
         else if (k != "min_within_bound_percent" && k != "max_mask_percent" &&
                  k != "max_id_percent" && exact == 0)
             add("not apply to pairs with Blender (meshes); --min-within-bound does", l.option);
+        else if (k == "max_dz_ulps_p99" && rounded == 0)
+            add("applies only to pairs of the marcher and an exact reference, and none was "
+                "rendered",
+                l.option);
         else
             add(k == "max_mask_percent" || k == "min_psnr_db"
                     ? "judged no pair: no pair has common hits"
@@ -335,6 +346,20 @@ void write_report(const Run& run, const std::string& dir) {
           "tessellation alone explains, next to the measured p99 / extent. Where a pair has no "
           "common hits on the same surface, its depth, normal and in-bound statistics are "
           "\"n/a\": there is nothing to measure them over.\n\n"
+       << "Where the pair is the marcher and a reference, the \"− ray\" columns take off what "
+          "the marcher's camera ray explains. The marcher traces each pixel-centre ray in "
+          "float (origin and direction rounded), the references the double ray; to first "
+          "order, that difference alone moves a hit at depth t with unit normal n by shift = "
+          "−(n·δo + t n·δdir) / (n·dir), where δo and δdir are the float ray less the double "
+          "one and n, t and dir are the reference's. At grazing incidence (a ground plane "
+          "toward the horizon) n·dir is small and the shift far exceeds the marcher's own "
+          "error. \"p99 − ray / extent\" is the 99th percentile of |(Z_a − Z_b) − shift| over "
+          "the extent, \"p99 − ray, ulps\" of the same in float spacings of the reference's "
+          "Z (2^(floor(log2 |Z|) − 23)). Z is stored as a float, which cannot come closer than "
+          "about half a spacing to the exact depth, and the reference's Z is its double depth "
+          "so rounded: a marcher exact on its own ray still reads up to about 1 spacing. The "
+          "cells are empty for pairs without the marcher; with Blender they keep its meshes' "
+          "depth error, and no threshold judges them.\n\n"
        << "A pair is judged when a threshold applies to it (pairs with Blender: the mask, "
           "different-surface and in-bound ones only; the depth, normal and in-bound ones need "
           "common hits on the same surface), and \"not judged\" otherwise: no threshold, no "
@@ -355,10 +380,11 @@ void write_report(const Run& run, const std::string& dir) {
                            "references)")
        << "\n\n"
        << "| scene | size | pair | only a | only b | mask % | diff. surface | diff. % "
-       << "| \\|dZ\\| median | p99 | max | p99 / extent | tess. p99 | normal ° median | p99 | max "
+       << "| \\|dZ\\| median | p99 | max | p99 / extent | p99 − ray / extent | p99 − ray, ulps "
+       << "| tess. p99 | normal ° median | p99 | max "
        << "| PSNR dB | in bound % | bound p99 | verdict |\n"
        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-       << "| --- | --- | --- | --- | --- | --- |\n";
+       << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
     nlohmann::json scenes = nlohmann::json::array();
     for (const auto& s : run.scenes) {
         const auto method = [&](const std::string& renderer) {
@@ -371,9 +397,9 @@ void write_report(const Run& run, const std::string& dir) {
             return m.empty() ? renderer : renderer + " (" + m + ")";
         };
         nlohmann::json pairs = nlohmann::json::array();
-        if (!s.skipped.empty()) { // its name, 18 empty cells and its verdict
+        if (!s.skipped.empty()) { // its name, 20 empty cells and its verdict
             md << "| " << s.name << " |";
-            for (int i = 0; i < 18; ++i) md << " |";
+            for (int i = 0; i < 20; ++i) md << " |";
             md << " " << s.verdict() << " |\n";
         }
         for (const auto& p : s.pairs) {
@@ -383,12 +409,20 @@ void write_report(const Run& run, const std::string& dir) {
             const auto stat = [&](const char* format, double x, bool shown = true) {
                 return !shown ? std::string() : c.measured() ? fmt(format, x) : std::string("n/a");
             };
+            // Less the ray's rounding: empty for pairs without it, "n/a" with it and no shift.
+            const auto ray_stat = [&](const char* format, double x) {
+                return !c.ray_rounding    ? std::string()
+                       : c.ray_measured() ? fmt(format, x)
+                                          : std::string("n/a");
+            };
             md << "| " << s.name << " | " << s.width << "x" << s.height << " | " << label(p.a)
                << " / " << label(p.b) << " | " << c.only_a << " | " << c.only_b << " | "
                << fmt("%.4f", c.mask_disagreement_percent()) << " | " << c.different_surface
                << " | " << fmt("%.4f", c.different_surface_percent()) << " | "
                << stat("%.2e", c.dz.median) << " | " << stat("%.2e", c.dz.p99) << " | "
                << stat("%.2e", c.dz.max) << " | " << stat("%.2e", c.dz_relative.p99) << " | "
+               << ray_stat("%.2e", c.dz_ray_relative.p99) << " | "
+               << ray_stat("%.3g", c.dz_ulps.p99) << " | "
                << stat("%.2e", c.tessellation_relative.p99, c.tessellated) << " | "
                << stat("%.4f", c.normal_deg.median) << " | " << stat("%.3f", c.normal_deg.p99)
                << " | " << stat("%.2f", c.normal_deg.max) << " | " << fmt("%.1f", c.psnr) << " | "

@@ -18,11 +18,14 @@ namespace validate {
 // its depths, normals and colours follow its meshes, so the other limits are not applied.
 // The depth, normal and in-bound limits judge only a pair with common hits on the same
 // surface (Comparison::measured), and a pair with no common hits at all is judged by nothing
-// but a limit it fails (the mask's, where only one renderer hits): it never passes.
+// but a limit it fails (the mask's, where only one renderer hits): it never passes. The limit
+// on the depth error less the ray's rounding judges only the pairs given the marcher's ray
+// rounding (Comparison::ray_measured: the marcher and an exact reference).
 struct Thresholds {
     std::optional<double> max_mask_percent;    // pixels where only one renderer hits, %
     std::optional<double> max_id_percent;      // pixels where both hit different surfaces, %
     std::optional<double> max_dz_p99_relative; // p99 |dZ| / scene extent
+    std::optional<double> max_dz_ulps_p99;     // p99 |dZ - shift| in float spacings (dz_ulps)
     std::optional<double> max_normal_p99_deg;
     std::optional<double> min_psnr_db;
     std::optional<double> min_within_bound_percent; // same-surface hits within the bound, %
@@ -30,7 +33,8 @@ struct Thresholds {
     // The floors for exact references (--floors), which the test suite holds the marcher to
     // on the canonical scenes (tests/CMakeLists.txt, validate_canonical_scenes_precise; README
     // "Validation against exact ray tracing"): mask disagreement <= 0.1 %, different-surface
-    // hits <= 0.1 %, p99 |dZ| <= 1e-4 of the extent, p99 normal error <= 0.5 degrees.
+    // hits <= 0.1 %, p99 |dZ| <= 1e-4 of the extent, p99 normal error <= 0.5 degrees. No
+    // ulps limit: what a marcher should reach there is a research question, not a floor.
     static Thresholds floors();
     // Each limit set here, else `other`'s.
     Thresholds or_else(const Thresholds& other) const;

@@ -216,3 +216,74 @@ TEST_CASE("with no common hits, depth and normal statistics are absent, not zero
     CHECK(validate::judge_pair("marcher", "embree", one_sided, loose).verdict() ==
           "not judged (no common hits)");
 }
+
+TEST_CASE("less the shift its ray's rounding explains, a's depths on a grazing plane are within "
+          "float spacings of b's",
+          "[validate]") {
+    // 100 pixels of a ground plane y = 0 seen from y = 2 at elevations of 2 to 4 milliradians
+    // (t in [512, 1024): one float spacing, 2^-14). b holds each double ray's exact depth
+    // rounded to float; a holds the exact depth of that ray perturbed by a few float ulps, as
+    // the marcher's float ray is, rounded to float. So a is exact on its own ray.
+    const int n = 100;
+    image::AovImage a = flat_hits(n, 1), b = flat_hits(n, 1);
+    std::vector<validate::RayRounding> rounding(static_cast<size_t>(n));
+    const glm::dvec3 origin(0.0, 2.0, 0.0), up(0.0, 1.0, 0.0);
+    const auto depth = [&](glm::dvec3 o, glm::dvec3 d) {
+        return -glm::dot(up, o) / glm::dot(up, d);
+    };
+    for (int i = 0; i < n; ++i) {
+        validate::RayRounding& r = rounding[size_t(i)];
+        const double elevation = 0.0021 + 0.0017 * i / n;
+        r.dir = glm::normalize(glm::dvec3(1.0, -elevation, 0.1 * i / n));
+        r.delta_origin = {1e-7, (i % 3 - 1) * 2e-7, 0.0};
+        r.delta_dir = {2e-8, (i % 2 ? 1.0 : -1.0) * 1.5e-8, -1e-8};
+        b.z[size_t(i)] = float(depth(origin, r.dir));
+        a.z[size_t(i)] = float(depth(origin + r.delta_origin, r.dir + r.delta_dir));
+        for (image::AovImage* img : {&a, &b}) {
+            img->normal[3 * size_t(i) + 1] = 1.0f, img->normal[3 * size_t(i) + 2] = 0.0f;
+        }
+    }
+    const double spacing = 0x1p-14, extent = 4.0;
+    const auto c = validate::compare(a, b, extent, {}, {}, rounding);
+    CAPTURE(c.dz.median, c.dz.max, c.dz_ulps.median, c.dz_ulps.max);
+    REQUIRE(c.ray_measured());
+    CHECK(c.ray_shifted == n);
+    CHECK(c.dz.median > 20.0 * spacing); // raw: tens of spacings apart
+    // Less the shift: the two roundings to float alone, half a spacing each.
+    CHECK(c.dz_ulps.max <= 1.0 + 1e-3);
+    CHECK(c.dz_ray_relative.max <= (1.0 + 1e-3) * spacing / extent);
+    const auto j = c.to_json();
+    CHECK(j.at("ray_rounding") == true);
+    CHECK(j.at("dz_ulps").at("p99") == c.dz_ulps.p99);
+    CHECK(j.at("dz_ray_relative").at("max") == c.dz_ray_relative.max);
+
+    // A marcher that is off on its own ray shows: two pixels 8 spacings deeper than exact set
+    // the p99 (the 99th of 100 values), and --max-dz-ulps-p99 judges it.
+    a.z[10] += float(8.0 * spacing), a.z[70] += float(8.0 * spacing);
+    const auto off = validate::compare(a, b, extent, {}, {}, rounding);
+    CHECK(off.dz_ulps.p99 >= 7.0);
+    CHECK(off.dz_ulps.p99 <= 9.0);
+    validate::Thresholds t;
+    t.max_dz_ulps_p99 = 4.0;
+    CHECK(t.judging(off) == std::vector<std::string>{"max_dz_ulps_p99"});
+    const auto f = t.failures(off);
+    REQUIRE(f.size() == 1);
+    CHECK_THAT(f[0], Catch::Matchers::StartsWith("p99 |dZ - ray shift| ") &&
+                         Catch::Matchers::EndsWith(" ulps > 4 ulps"));
+    t.max_dz_ulps_p99 = 10.0;
+    CHECK(t.failures(off).empty());
+
+    // Without the rounding (a pair of references): absent, and not judged by that limit.
+    const auto plain = validate::compare(a, b, extent);
+    CHECK_FALSE(plain.ray_rounding);
+    CHECK(plain.to_json().at("dz_ulps").is_null());
+    CHECK(plain.to_json().at("dz_ray_relative").is_null());
+    CHECK(t.judging(plain).empty());
+
+    // A hit whose normal from b is zero has no shift and is left out; a rounding of another
+    // size is refused.
+    b.normal[3 * 5 + 1] = 0.0f;
+    CHECK(validate::compare(a, b, extent, {}, {}, rounding).ray_shifted == n - 1);
+    CHECK_THROWS_AS(validate::compare(a, b, extent, {}, {}, {validate::RayRounding{}}),
+                    std::invalid_argument);
+}

@@ -233,7 +233,7 @@ TEST_CASE("validate judges no pair without common hits, and its summary says n/a
     validate::write_report(run, dir.path().string());
     const std::string md = read_file(dir.file("summary.md"));
     CAPTURE(md);
-    CHECK_THAT(md, Contains("| n/a | n/a | n/a | n/a |  | n/a | n/a | n/a |"));
+    CHECK_THAT(md, Contains("| n/a | n/a | n/a | n/a |  |  |  | n/a | n/a | n/a |"));
     CHECK_THAT(md, Contains("| not judged (no common hits) |"));
     CHECK_THAT(md, Contains("- verdict: not judged (no common hits)\n"));
     CHECK(md.find("| pass |") == std::string::npos);
@@ -261,7 +261,7 @@ TEST_CASE("validate's summary records a skipped scene as not judged, with the re
     validate::write_report(run, dir.path().string());
     const std::string md = read_file(dir.file("summary.md"));
     CAPTURE(md);
-    CHECK_THAT(md, Contains("| clouds | | | | | | | | | | | | | | | | | | | not judged: embree "
+    CHECK_THAT(md, Contains("| clouds | | | | | | | | | | | | | | | | | | | | | not judged: embree "
                             "cannot render surfaces[0]: cloud material |\n"));
     CHECK_THAT(md, Contains("### clouds\n\nVerdict: not judged: embree cannot render"));
     CHECK(md.find("clouds_sheet.png") == std::string::npos); // nothing rendered, no images
@@ -271,4 +271,61 @@ TEST_CASE("validate's summary records a skipped scene as not judged, with the re
     CHECK(s.at("skipped") == "embree cannot render surfaces[0]: cloud material");
     CHECK(s.at("pairs").empty());
     CHECK(j.at("scenes").at(0).at("skipped").is_null());
+}
+
+TEST_CASE("validate reports the depth error less the ray's rounding for the marcher's pairs, and "
+          "judges it by --max-dz-ulps-p99 alone",
+          "[validate]") {
+    // The marcher against Embree with the rounding; Embree against POV-Ray without it.
+    validate::Comparison marcher = exact_pair(2e-4);
+    marcher.ray_rounding = true, marcher.ray_shifted = 100;
+    marcher.dz_ulps.p99 = 1.25, marcher.dz_ray_relative.p99 = 3.5e-6;
+    const validate::Comparison references = exact_pair(0.0);
+
+    validate::Thresholds ulps;
+    ulps.max_dz_ulps_p99 = 2.0;
+    CHECK(ulps.text() == "p99 |dZ - ray shift| <= 2 ulps");
+    CHECK(ulps.to_json() == nlohmann::json{{"max_dz_ulps_p99", 2.0}});
+    CHECK(validate::Thresholds::floors().to_json().count("max_dz_ulps_p99") == 0); // not a floor
+    auto run = run_of(ulps, false, {marcher, references});
+    run.renderers = {"marcher", "embree", "povray"};
+    run.scenes[0].pairs[1].a = "embree", run.scenes[0].pairs[1].b = "povray";
+    CHECK(run.scenes[0].pairs[0].verdict() == "pass");
+    CHECK(run.scenes[0].pairs[1].verdict() == "not judged"); // the references' pair: no rounding
+    CHECK(run.thresholds_text() == "p99 |dZ - ray shift| <= 2 ulps (given)");
+    CHECK(run.verdict() == "pass (1 of 2 pairs judged)");
+
+    test::TempDir dir;
+    validate::write_report(run, dir.path().string());
+    const std::string md = read_file(dir.file("summary.md"));
+    CAPTURE(md);
+    CHECK_THAT(md, Contains("| p99 / extent | p99 − ray / extent | p99 − ray, ulps | tess. p99 |"));
+    CHECK_THAT(md, Contains("| 2.00e-04 | 3.50e-06 | 1.25 |  |"));    // the marcher's pair
+    CHECK_THAT(md, Contains("| 0.00e+00 |  |  |  |"));                // the references'
+    CHECK_THAT(md, Contains("shift = −(n·δo + t n·δdir) / (n·dir)")); // and what it means
+    const auto j = nlohmann::json::parse(read_file(dir.file("summary.json")));
+    const auto& pairs = j.at("scenes").at(0).at("pairs");
+    CHECK(pairs.at(0).at("dz_ulps").at("p99") == 1.25);
+    CHECK(pairs.at(0).at("dz_ray_relative").at("p99") == 3.5e-6);
+    CHECK(pairs.at(0).at("ray_shifted_hits") == 100);
+    CHECK(pairs.at(1).at("dz_ulps").is_null());
+    CHECK(pairs.at(1).at("ray_shifted_hits").is_null());
+
+    // Over the limit it fails, saying by how much.
+    ulps.max_dz_ulps_p99 = 1.0;
+    const auto failed = judged(ulps, marcher);
+    CHECK(failed.verdict() == "fail");
+    CHECK(failed.failures == std::vector<std::string>{"p99 |dZ - ray shift| 1.25 ulps > 1 ulps"});
+
+    // Given with no pair that has the rounding, it says why it judged nothing; with Blender
+    // alone, as the other depth limits do.
+    CHECK(run_of(ulps, false, {references}).unapplied_text() ==
+          "--max-dz-ulps-p99 applies only to pairs of the marcher and an exact reference, and "
+          "none was rendered");
+    validate::Comparison meshes = meshes_pair();
+    meshes.ray_rounding = true, meshes.ray_shifted = 100, meshes.dz_ulps.p99 = 1e6;
+    CHECK(judged(ulps, meshes).verdict() == "not judged");
+    CHECK(run_of(ulps, false, {meshes}).unapplied_text() ==
+          "--max-dz-ulps-p99 does not apply to pairs with Blender (meshes); --min-within-bound "
+          "does");
 }
