@@ -8,6 +8,7 @@
 #include "experiments/common/locations.h"
 #include "experiments/common/run_info.h"
 #include "experiments/validate/figures.h"
+#include "experiments/validate/ray_rounding.h"
 #include "experiments/validate/references.h"
 #include "experiments/validate/report.h"
 #include "render/backend.h"
@@ -183,14 +184,18 @@ validate::SceneResult validate_scene(const std::string& path, const scene::Scene
     r.methods = {a.march.preset + " preset"};
     for (const auto& ref : refs) r.methods.push_back(support.method(ref));
     r.isosurfaces = support.povray_isosurfaces();
+    // The marcher (names[0]) is a in its pairs with the references: they get its ray rounding.
+    const std::vector<validate::RayRounding> rounding =
+        validate::ray_rounding(s, image.width, image.height);
     for (size_t i = 0; i < out.size(); ++i) {
         r.seconds.push_back(out[i].seconds);
         for (size_t j = i + 1; j < out.size(); ++j) {
-            r.pairs.push_back(validate::judge_pair(names[i], names[j],
-                                                   validate::compare(out[i].image, out[j].image,
-                                                                     r.extent, out[j].depth_bound,
-                                                                     out[j].tessellation_bound),
-                                                   limits));
+            r.pairs.push_back(validate::judge_pair(
+                names[i], names[j],
+                validate::compare(out[i].image, out[j].image, r.extent, out[j].depth_bound,
+                                  out[j].tessellation_bound,
+                                  i == 0 ? rounding : std::vector<validate::RayRounding>{}),
+                limits));
         }
     }
 
@@ -303,6 +308,9 @@ void run_validate(ValidateArgs a, const Invocation& inv) {
                 else
                     std::printf(", |dZ| p99 n/a, normal p99 n/a (no common hits on the same "
                                 "surface)");
+                if (c.ray_measured())
+                    std::printf(", less the ray's rounding p99 %.3g ulps (%.2e of extent)",
+                                c.dz_ulps.p99, c.dz_ray_relative.p99);
                 std::printf(", PSNR %.1f dB", c.psnr);
                 if (c.within_bound_percent)
                     std::printf(", %.2f%% within the tessellation bound", *c.within_bound_percent);
@@ -384,6 +392,13 @@ void add_validate_command(CLI::App& app, const Invocation& inv) {
                     "on the same surface exceeds this (pairs without Blender). The extent: the "
                     "diagonal of the box around the scene's bounded leaves (planes and infinite "
                     "cylinders left out)")
+        ->transform(cli::non_negative_number());
+    cmd->add_option("--max-dz-ulps-p99", args->limits.max_dz_ulps_p99,
+                    "Pairs of the marcher and an exact reference: fail when the 99th percentile "
+                    "of |dZ - shift| over the common hits on the same surface exceeds this many "
+                    "float spacings of the reference's depth, where shift is the depth change "
+                    "that rounding the camera ray to float explains (to first order); not part "
+                    "of --floors")
         ->transform(cli::non_negative_number());
     cmd->add_option("--max-normal-p99", args->limits.max_normal_p99_deg,
                     "Fail when the 99th percentile of the normal angle error over the common hits "

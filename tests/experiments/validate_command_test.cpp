@@ -314,3 +314,30 @@ TEST_CASE("validate --skip-unsupported records a refused scene as not judged and
     CHECK_THAT(refused.output, Contains("--skip-unsupported"));
     CHECK_FALSE(std::filesystem::exists(dir.file("none")));
 }
+
+TEST_CASE("validate --max-dz-ulps-p99 judges the marcher's depth error less its ray's rounding",
+          "[cli][validate]") {
+    // No float depth is closer than about half a spacing to the exact one, so 0 ulps fails and
+    // a million passes; the limit is given, not a floor.
+    test::TempDir dir;
+    const std::string out = dir.file("ulps");
+    const auto r = validate(out, "--max-dz-ulps-p99 0");
+    CAPTURE(r.output);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.output, Contains("less the ray's rounding p99 ") && Contains(" ulps"));
+    CHECK_THAT(r.output,
+               Contains("marcher / embree: p99 |dZ - ray shift| ") && Contains(" ulps > 0 ulps)"));
+    const auto j = nlohmann::json::parse(read_file(out + "/summary.json"));
+    CHECK(j.at("thresholds") == nlohmann::json{{"max_dz_ulps_p99", 0.0}});
+    const auto& pair = j.at("scenes").at(0).at("pairs").at(0);
+    CHECK(pair.at("ray_rounding") == true);
+    CHECK(pair.at("ray_shifted_hits") == pair.at("same_surface_hits"));
+    CHECK(pair.at("dz_ulps").at("p99").get<double>() > 0.0);
+
+    const auto ok = validate(dir.file("loose"), "--max-dz-ulps-p99 1e6");
+    CAPTURE(ok.output);
+    CHECK(ok.status == 0);
+    CHECK_THAT(ok.output,
+               Contains("validate: pass, by p99 |dZ - ray shift| <= 1e+06 ulps (given)"));
+    CHECK(validate(dir.file("floors"), "--floors").output.find("ray shift") == std::string::npos);
+}
