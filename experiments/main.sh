@@ -44,10 +44,10 @@ analytic="scenes/spheres.json scenes/primitives.json scenes/csg.json scenes/boxe
 # (tests/CMakeLists.txt, validate_boxes_precise).
 ./build/marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json --width 512 \
   --height 512 --preset precise --out results/validation/precise --max-mask-percent 0.00115 \
-  --max-id-percent 0.00115 --max-dz-p99 2e-6 --max-normal-p99 0.005
+  --max-id-percent 0.00115 --max-dz-p99 2e-6 --max-dz-ulps-p99 2 --max-normal-p99 0.005
 ./build/marchlab validate scenes/boxes.json --width 512 --height 512 --preset precise \
   --out results/validation/precise_boxes --max-mask-percent 0.00115 --max-id-percent 0.00115 \
-  --max-dz-p99 5e-4 --max-normal-p99 0.005
+  --max-dz-p99 5e-4 --max-dz-ulps-p99 2 --max-normal-p99 0.005
 ./build/marchlab validate $analytic --width 512 --height 512 --preset paper --out results/validation/paper
 bash experiments/validate/epsilon_sweep.sh build 256
 bash experiments/validate/mandelbulb_step_factor.sh build

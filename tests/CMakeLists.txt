@@ -203,18 +203,20 @@ add_test(NAME validate_canonical_scenes_precise
                  --width 512 --height 512 --preset precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-precise
                  --max-mask-percent 0.00115 --max-id-percent 0.00115 --max-dz-p99 2e-6
-                 --max-normal-p99 0.005
+                 --max-dz-ulps-p99 2 --max-normal-p99 0.005
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_canonical_scenes_precise PROPERTIES LABELS experiments)
 # boxes.json: 4 % of its hits lie beyond t = 100 toward the horizon (none was marched before the
 # precise preset lost its t_max), where the float ray's direction (resolution 6e-8 rad) moves a
-# grazing hit's depth by about t 6e-8 / tan(elevation): p99 |dZ| 2.0e-4 of the extent, while its
-# hits within t < 10 agree to p99 1.4e-6 (2.8e-7 of the extent).
+# grazing hit's depth by about t 6e-8 / tan(elevation), and where a float t's own spacing
+# exceeds 2e-6 of the extent (beyond t = 84): p99 |dZ| 2.0e-4 of the extent. Less the first-order
+# shift of the float ray's rounding (validate's ray-rounding columns) the marcher's depths are
+# within p99 1.0 float spacing of the references': that is the limit held here.
 add_test(NAME validate_boxes_precise
          COMMAND marchlab validate scenes/boxes.json --width 512 --height 512 --preset precise
                  --out ${CMAKE_CURRENT_BINARY_DIR}/validation-boxes
                  --max-mask-percent 0.00115 --max-id-percent 0.00115 --max-dz-p99 5e-4
-                 --max-normal-p99 0.005
+                 --max-dz-ulps-p99 2 --max-normal-p99 0.005
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_boxes_precise PROPERTIES LABELS experiments)
 
