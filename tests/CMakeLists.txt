@@ -100,7 +100,9 @@ endfunction()
 
 marchlab_test(scenes_tests scenes
   scenes/loader_test.cpp
-  scenes/bad_scenes_test.cpp)
+  scenes/bad_scenes_test.cpp
+  scenes/expression_test.cpp
+  scenes/expression_parser_test.cpp)
 target_link_libraries(scenes_tests PRIVATE marchlab_scenes)
 # Under the sanitizers the CLI refuses a few representative bad scenes (each process start is
 # slow there); the loader test still reads every one of them in-process.
