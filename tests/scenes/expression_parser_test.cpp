@@ -1,16 +1,22 @@
 // The expression parser: precedence and associativity (read through the canonical printing),
 // every function's argument counts, every refusal with its exact column and message, the
 // issue's examples round-tripped through to_string, nesting beyond the limit refused without
-// a stack overflow, and random input that either parses into a well-formed tree or throws
+// a stack overflow, scenes/README.md's functions and examples checked against the parser, and
+// random input that either parses into a well-formed tree or throws
 // ExpressionError, nothing else.
 #include "scenes/expression_parser.h"
+
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstddef>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -88,8 +94,9 @@ void check_well_formed(const scene::Expression& e, const std::string& text) {
     REQUIRE(parents.back() == 0);
 }
 
-std::string repeat(const std::string& s, int n) {
-    std::string out;
+// `start` followed by n copies of s.
+std::string repeat(const std::string& s, int n, std::string start = "") {
+    std::string out = std::move(start);
     for (int i = 0; i < n; ++i) out += s;
     return out;
 }
@@ -174,9 +181,9 @@ TEST_CASE("parser: every function accepts its argument counts and refuses the ot
                 CHECK(e.nodes.back().arity == count);
                 CHECK(scene::to_string(e) == text);
             } else {
-                const Refusal r = refusal("1 + " + text);
+                const Refusal r = refusal(std::string("1 + ").append(text));
                 CHECK(r.column == 5);
-                CHECK_THAT(r.message, Contains("'" + std::string(f.name) + "' takes "));
+                CHECK_THAT(r.message, Contains(std::string("'").append(f.name) + "' takes "));
                 CHECK_THAT(r.message, Contains(", got " + std::to_string(count)));
             }
         }
@@ -274,33 +281,32 @@ TEST_CASE("parser: nesting deeper than the limits is refused, not a stack overfl
     REQUIRE(nesting == 2 * depth);
     const std::string too_deep = "the expression is deeper than 256 levels of operators and calls";
     // The tree: x is one level, each operator and call one more.
-    CHECK_NOTHROW(scene::parse_expression("x" + repeat("+x", depth - 1)));
-    Refusal r = refusal("x" + repeat("+x", depth));
+    CHECK_NOTHROW(scene::parse_expression(repeat("+x", depth - 1, "x")));
+    Refusal r = refusal(repeat("+x", depth, "x"));
     CHECK(r.column == 2 * depth); // the '+' that would be level 257
     CHECK(r.message == too_deep);
     CHECK_NOTHROW(scene::parse_expression(repeat("-", depth - 1) + "x"));
     r = refusal(repeat("-", depth) + "x");
     CHECK(r.column == 1); // found on the way back up: the outermost '-' is level 257
     CHECK(r.message == too_deep);
-    CHECK_NOTHROW(
-        scene::parse_expression(repeat("sin(", depth - 1) + "x" + repeat(")", depth - 1)));
-    CHECK(refusal(repeat("sin(", depth) + "x" + repeat(")", depth)).message == too_deep);
+    CHECK_NOTHROW(scene::parse_expression(repeat(")", depth - 1, repeat("sin(", depth - 1) + "x")));
+    CHECK(refusal(repeat(")", depth, repeat("sin(", depth) + "x")).message == too_deep);
     // Parentheses are no level of the tree, but steps of the parser's recursion.
-    CHECK(canonical(repeat("(", nesting) + "x" + repeat(")", nesting)) == "x");
-    r = refusal(repeat("(", nesting + 1) + "x" + repeat(")", nesting + 1));
+    CHECK(canonical(repeat(")", nesting, repeat("(", nesting) + "x")) == "x");
+    r = refusal(repeat(")", nesting + 1, repeat("(", nesting + 1) + "x"));
     CHECK(r.column == nesting + 1);
     CHECK(r.message == "parentheses, calls, '-' and '^' nest deeper than 512 levels");
     // Hostile input is refused on the way down, long before the stack runs out.
     CHECK(refusal(repeat("(", 100000) + "x").column == nesting + 1);
     CHECK(refusal(repeat("-", 100000) + "x").column == nesting + 1);
     CHECK(refusal(repeat("sin(", 100000)).column == 4 * nesting + 1);
-    CHECK(refusal("x" + repeat("^x", 100000)).column == 2 * (nesting + 1));
+    CHECK(refusal(repeat("^x", 100000, "x")).column == 2 * (nesting + 1));
     CHECK(refusal(repeat("-(", 100000)).column == nesting + 1);
     // The canonical form of the deepest trees reads back: to_string adds at most two steps of
     // nesting per level of the tree.
     for (const std::string& text :
-         {"x" + repeat("+x", depth - 1), repeat("x+(", depth - 1) + "x" + repeat(")", depth - 1),
-          repeat("-", depth - 1) + "x", "x" + repeat("^x", depth - 1),
+         {repeat("+x", depth - 1, "x"), repeat(")", depth - 1, repeat("x+(", depth - 1) + "x"),
+          repeat("-", depth - 1) + "x", repeat("^x", depth - 1, "x"),
           repeat("2^-", depth / 2 - 1) + "x"}) {
         const auto e = scene::parse_expression(text);
         CHECK(scene::same_tree(scene::parse_expression(scene::to_string(e)), e));
@@ -375,4 +381,34 @@ TEST_CASE("parser: random bytes and token soups parse or throw ExpressionError, 
     CAPTURE(parsed, refused);
     CHECK(parsed > 100); // the soups reach the tree, not only the first error
     CHECK(refused > 1000);
+}
+
+TEST_CASE("parser: scenes/README.md documents every function, and its examples parse") {
+    std::ifstream in(std::string(test::kSourceDir) + "/scenes/README.md");
+    REQUIRE(in);
+    std::stringstream buf;
+    buf << in.rdbuf();
+    const std::string readme = buf.str();
+    const auto begin = readme.find("## Expression language");
+    const auto end = readme.find("\n## ", begin + 1);
+    REQUIRE(begin != std::string::npos);
+    const std::string section = readme.substr(begin, end - begin);
+    for (const scene::FunctionInfo& f : scene::function_table()) {
+        const std::string call = std::string(f.name) + "(";
+        CHECK_THAT(section,
+                   Contains(std::string("| `") + call) || Contains(std::string(", `") + call));
+    }
+    // Every row of the examples table: "| what | `expression` |".
+    const auto examples = section.find("### Examples");
+    std::istringstream rows(section.substr(examples, section.find("###", examples + 1) - examples));
+    int parsed = 0;
+    for (std::string row; std::getline(rows, row);) {
+        const auto open = row.find("| `");
+        if (open == std::string::npos || row.rfind("` |") == std::string::npos) continue;
+        const std::string text = row.substr(open + 3, row.rfind("` |") - open - 3);
+        CAPTURE(text);
+        CHECK_NOTHROW(scene::parse_expression(text));
+        ++parsed;
+    }
+    CHECK(parsed == 5);
 }
