@@ -1,11 +1,12 @@
 // The CPU's batched gradient interpreter: evaluate_with_gradient (eval_gradient.h) at up to
 // kBatch points at once, through eval_batch.h's interpreter with Dual lanes stored as
 // structure-of-arrays (value, then each gradient component, in arrays of their own), so that
-// the lane loops vectorise as the float ones do. Each lane runs the same eval_local and
-// combine_op on the same Duals as evaluate_with_gradient, and a lane skipped by a Bound gets
-// kFarAway with gradient zero as it does: every lane's GradSample equals that of
-// evaluate_with_gradient at its point, bit for bit (tests/marcher/gradient_test.cpp). For the
-// batched tracer's hit refinement and normals (trace_batch.cpp).
+// lane loops can vectorise as the float ones do (on the timing scene the sphere leaves and the
+// unions do; what GCC vectorises depends on each leaf's Dual code, as in eval_batch.h). Each lane
+// runs the same eval_local and combine_op on the same Duals as evaluate_with_gradient, and a lane
+// skipped by a Bound gets kFarAway with gradient zero as it does: every lane's GradSample equals
+// that of evaluate_with_gradient at its point, bit for bit (tests/marcher/gradient_test.cpp). For
+// the batched tracer's hit refinement and normals (trace_batch.cpp).
 #pragma once
 
 #include "marcher/eval_batch.h"
@@ -13,19 +14,38 @@
 
 namespace marcher {
 
-// Lane loops as functions with plain restrict arguments, as in eval_batch.h.
+// Lane loops as functions with plain restrict arguments, as in eval_batch.h, and, as there,
+// the frame change chosen once per instruction, outside the lane loop: a per-lane test of
+// translate_only keeps GCC from vectorising the loop.
 template <Op op>
 inline void leaf_gradient_lanes(const Program& prog, const Instr& in, int index,
                                 const PointBatch& pts, int n, float* __restrict v,
                                 float* __restrict gx, float* __restrict gy, float* __restrict gz,
                                 int* __restrict tag) {
-    for (int i = 0; i < n; ++i) {
-        const Dual d =
-            eval_primitive_with_gradient<op>(prog, in, glm::vec3(pts.x[i], pts.y[i], pts.z[i]));
-        v[i] = d.v, gx[i] = d.g.x, gy[i] = d.g.y, gz[i] = d.g.z;
-        tag[i] = index;
+    if (in.translate_only) {
+        const glm::vec3 o = in.xf.origin;
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 q(pts.x[i] - o.x, pts.y[i] - o.y, pts.z[i] - o.z);
+            const Dual d = eval_local<op>(prog, in, dual_variable(q));
+            v[i] = d.v, gx[i] = d.g.x, gy[i] = d.g.y, gz[i] = d.g.z;
+            tag[i] = index;
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 q = in.xf.apply(glm::vec3(pts.x[i], pts.y[i], pts.z[i]));
+            const Dual d = eval_local<op>(prog, in, dual_variable(q));
+            const glm::vec3 g = d.g * in.xf.to_local; // eval_primitive_with_gradient's map
+            v[i] = d.v, gx[i] = g.x, gy[i] = g.y, gz[i] = g.z;
+            tag[i] = index;
+        }
     }
 }
+
+// The hard combinators pick one operand per lane, by combine_op's comparisons: written
+// component by component they become vector selects, which whole DualSamples do not.
+template <Op op>
+inline constexpr bool is_hard_choice =
+    op == Op::Union || op == Op::Intersection || op == Op::Difference;
 
 template <Op op>
 inline void combine_gradient_lanes(float k, int n, float* __restrict av, float* __restrict agx,
@@ -33,12 +53,25 @@ inline void combine_gradient_lanes(float k, int n, float* __restrict av, float* 
                                    const float* __restrict bv, const float* __restrict bgx,
                                    const float* __restrict bgy, const float* __restrict bgz,
                                    const int* __restrict bl) {
-    for (int i = 0; i < n; ++i) {
-        const DualSample a{Dual(av[i], glm::vec3(agx[i], agy[i], agz[i])), al[i]};
-        const DualSample b{Dual(bv[i], glm::vec3(bgx[i], bgy[i], bgz[i])), bl[i]};
-        const DualSample s = combine_op<op>(k, a, b);
-        av[i] = s.d.v, agx[i] = s.d.g.x, agy[i] = s.d.g.y, agz[i] = s.d.g.z;
-        al[i] = s.leaf;
+    if constexpr (is_hard_choice<op>) {
+        // Difference keeps -b where b decides: combine_op's {-b.d, b.leaf}, gradient negated.
+        constexpr float s = op == Op::Difference ? -1.0f : 1.0f;
+        for (int i = 0; i < n; ++i) {
+            const bool keep_a = op == Op::Union ? av[i] <= bv[i] : av[i] >= s * bv[i];
+            av[i] = keep_a ? av[i] : s * bv[i];
+            agx[i] = keep_a ? agx[i] : s * bgx[i];
+            agy[i] = keep_a ? agy[i] : s * bgy[i];
+            agz[i] = keep_a ? agz[i] : s * bgz[i];
+            al[i] = keep_a ? al[i] : bl[i];
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const DualSample a{Dual(av[i], glm::vec3(agx[i], agy[i], agz[i])), al[i]};
+            const DualSample b{Dual(bv[i], glm::vec3(bgx[i], bgy[i], bgz[i])), bl[i]};
+            const DualSample r = combine_op<op>(k, a, b);
+            av[i] = r.d.v, agx[i] = r.d.g.x, agy[i] = r.d.g.y, agz[i] = r.d.g.z;
+            al[i] = r.leaf;
+        }
     }
 }
 

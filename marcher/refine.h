@@ -28,12 +28,13 @@
 
 #include "marcher/eval_gradient.h"
 
+#include <cstdint>
+
 namespace marcher {
 
 struct RefinedHit {
     float t;
     GradSample at; // the SDF, its gradient and the leaf at t
-    bool refined;  // converged on a zero crossing (else t is the march's)
 };
 
 // The window beyond the hit, in units of eps(t) / cos theta: twice the farthest the zero of a
@@ -100,10 +101,10 @@ public:
           has_out_(h.d_out > 0.0f && h.t_out < h.t), refine_(refine), q_(h.t), t_(h.t) {}
 
     MARCH_HD bool done() const { return stage_ == Stage::Done; }
-    // Where the next evaluation is wanted, and whether it needs the gradient (a probe needs only
-    // d; the d of evaluate_with_gradient is evaluate()'s, so either serves).
+    // Where the next evaluation (evaluate_with_gradient) is wanted. A probe needs only d, but
+    // gets the gradient too: the batched tracer evaluates every lane alike, and on the GPU one
+    // interpreter's stack is smaller than two.
     MARCH_HD float query_t() const { return q_; }
-    MARCH_HD bool query_needs_gradient() const { return stage_ != Stage::Probe; }
     MARCH_HD RefinedHit result() const { return result_; }
 
     MARCH_HD void take(const GradSample& e) {
@@ -118,22 +119,20 @@ public:
             return take_bracket(e);
         case Stage::Probe:
             return take_probe(e);
-        case Stage::AtProbe:
-            return take_at_probe(e);
         case Stage::Done:
             return;
         }
     }
 
 private:
-    enum class Stage : unsigned char { AtHit, AtOutside, Forward, Bracket, Probe, AtProbe, Done };
+    enum class Stage : unsigned char { AtHit, AtOutside, Forward, Bracket, Probe, Done };
 
     MARCH_HD void ask(Stage stage, float t) { stage_ = stage, q_ = t; }
     MARCH_HD void finish(const RefinedHit& r) { stage_ = Stage::Done, result_ = r; }
 
     MARCH_HD void take_hit(const GradSample& e) {
         hit_ = e;
-        keep_ = {t_hit_, e, e.d == 0.0f};
+        keep_ = {t_hit_, e};
         const bool normal_from_outside = !detail::entering(e, dir_) && has_out_;
         const bool bracket_inside = refine_ && e.d < 0.0f && has_out_;
         if (normal_from_outside || bracket_inside) return ask(Stage::AtOutside, t_out_);
@@ -142,8 +141,8 @@ private:
     MARCH_HD void take_outside(const GradSample& out) {
         if (!detail::entering(hit_, dir_)) keep_.at.grad = out.grad; // d and leaf stay the hit's
         if (refine_ && hit_.d < 0.0f) { // found inside: the bracket is [t_out, the hit]
-            const RefinedHit best = glm::abs(out.d) < -hit_.d ? RefinedHit{t_out_, out, true}
-                                                              : RefinedHit{t_hit_, hit_, true};
+            const RefinedHit best =
+                glm::abs(out.d) < -hit_.d ? RefinedHit{t_out_, out} : RefinedHit{t_hit_, hit_};
             return bracket(t_out_, t_hit_, hit_, out, best, false);
         }
         after_hit();
@@ -165,13 +164,12 @@ private:
         const float newton = t_ - s_.d / glm::dot(in_.grad, dir_);
         const float next = glm::min(glm::max(newton, t_ + s_.d), end_);
         if (next <= t_) // the step rounds to nothing: converged from outside
-            return finish(detail::with_entering_normal({t_, s_, step_ > 0}, in_, dir_));
+            return finish(detail::with_entering_normal({t_, s_}, in_, dir_));
         ask(Stage::Forward, next);
     }
     MARCH_HD void take_forward(const GradSample& n) {
         if (n.d <= 0.0f) {
-            const RefinedHit best =
-                glm::abs(s_.d) < -n.d ? RefinedHit{t_, s_, true} : RefinedHit{q_, n, true};
+            const RefinedHit best = glm::abs(s_.d) < -n.d ? RefinedHit{t_, s_} : RefinedHit{q_, n};
             return bracket(t_, q_, n, in_, best, true);
         }
         t_ = q_, s_ = n;
@@ -209,7 +207,7 @@ private:
         } else {
             hi_ = t_;
         }
-        if (glm::abs(e.d) <= glm::abs(best_.at.d)) best_ = {t_, e, true};
+        if (glm::abs(e.d) <= glm::abs(best_.at.d)) best_ = {t_, e};
         ++step_;
         bracket_next();
     }
@@ -225,15 +223,15 @@ private:
     MARCH_HD float probe_at(int k) const {
         return t_hit_ + (result_.t - t_hit_) * (0.25f * float(k));
     }
+    // The first probe inside: the zero is sought again from the hit to it (bisection first:
+    // the bracket is [t_hit, m]). A probe that rounded onto r is r.
     MARCH_HD void take_probe(const GradSample& e) {
-        if (e.d <= 0.0f) // its gradient, to bracket from (a probe that rounded onto r is r)
-            return q_ == result_.t ? finish(result_) : ask(Stage::AtProbe, q_);
+        if (e.d <= 0.0f) {
+            if (q_ == result_.t) return finish(result_);
+            return bracket(t_hit_, q_, e, keep_.at, {q_, e}, false);
+        }
         if (++step_ > 3) return finish(result_);
         ask(Stage::Probe, probe_at(step_));
-    }
-    // The zero is sought again from the hit to the probe (bisection first: [t_hit, m]).
-    MARCH_HD void take_at_probe(const GradSample& e) {
-        bracket(t_hit_, q_, e, keep_.at, {q_, e, true}, false);
     }
 
     glm::vec3 dir_;
@@ -257,26 +255,14 @@ MARCH_HD inline HitRefiner refiner_for(const Program& prog, const MarchParams& m
     return HitRefiner(mp, ray, h, mp.refine && prog.all_bounds);
 }
 
-// Evaluations a refinement asked for: with the gradient, and of d alone (the probes).
-struct RefineCount {
-    long long gradient = 0, value = 0;
-};
-
-// The refined t and the evaluation there, one evaluation per query, as it comes; counted into
-// *count where one is given (the speedup table's work model).
+// The refined t and the evaluation there, one evaluation per query, as it comes; the number
+// of evaluations is added to *evaluations where it is given (the speedup table's work model).
 MARCH_HD inline RefinedHit refine_hit(const Program& prog, const MarchParams& mp, const Ray& ray,
-                                      const Hit& h, RefineCount* count = nullptr) {
+                                      const Hit& h, std::int64_t* evaluations = nullptr) {
     HitRefiner r = refiner_for(prog, mp, ray, h);
     while (!r.done()) {
-        const glm::vec3 p = ray.origin + r.query_t() * ray.dir;
-        if (r.query_needs_gradient()) {
-            if (count) ++count->gradient;
-            r.take(evaluate_with_gradient(prog, p));
-        } else {
-            if (count) ++count->value;
-            const Sample s = evaluate(prog, p);
-            r.take({s.d, glm::vec3(0.0f), s.leaf});
-        }
+        if (evaluations) ++*evaluations;
+        r.take(evaluate_with_gradient(prog, ray.origin + r.query_t() * ray.dir));
     }
     return r.result();
 }

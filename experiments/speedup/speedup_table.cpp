@@ -134,10 +134,10 @@ std::string to_markdown(const Report& r) {
          "surface work as the march parameters do it: gradient evaluations (hit refinement and "
          "AD normals), each counted as "
       << speedup::kGradientEvaluationCost
-      << " evaluations (the value and three tangent components), and evaluations of d alone "
-         "(the refinement's probes; 6 per hit for central-difference normals).\n\n"
-      << "| Resolution | rays | march evaluations | hits | gradient evaluations | d-only "
-         "evaluations | evaluations | GFLOP |\n"
+      << " evaluations (the value and three tangent components: an estimate, not a bound; "
+         "work_count.h), or 6 evaluations of d a hit for central-difference normals.\n\n"
+      << "| Resolution | rays | march evaluations | hits | gradient evaluations | central "
+         "probes | evaluations | GFLOP |\n"
       << "|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : r.sizes)
         o << "| " << s.size << "x" << s.size << " | " << s.work.rays << " | "

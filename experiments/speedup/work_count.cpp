@@ -115,23 +115,21 @@ std::int64_t flops_per_evaluation(const marcher::Program& prog) {
 Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
                 const marcher::RenderSettings& settings) {
     const marcher::Frame frame = marcher::make_frame(prog, settings);
+    const marcher::MarchParams fmp = marcher::params_for_frame(mp, frame); // as render_cpu
     const int width = settings.width, height = settings.height;
     auto rows = [&](const tbb::blocked_range<int>& r, Work w) {
         for (int y = r.begin(); y < r.end(); ++y)
             for (int x = 0; x < width; ++x)
                 for (int s = 0; s < frame.spp; ++s) {
                     const marcher::Ray ray = marcher::pixel_ray(frame, x, y, s);
-                    const marcher::Hit h = marcher::march(prog, mp, ray);
+                    const marcher::Hit h = marcher::march(prog, fmp, ray);
                     w.rays += 1;
                     w.march_evaluations += h.steps;
                     if (!h.hit) continue;
                     w.hits += 1;
-                    if (marcher::hit_needs_refiner(mp)) {
-                        marcher::RefineCount c;
-                        marcher::refine_hit(prog, mp, ray, h, &c);
-                        w.gradient_evaluations += c.gradient, w.probe_evaluations += c.value;
-                    }
-                    if (mp.normals == marcher::Normals::Central) w.probe_evaluations += 6;
+                    if (marcher::hit_needs_refiner(fmp))
+                        marcher::refine_hit(prog, fmp, ray, h, &w.gradient_evaluations);
+                    if (fmp.normals == marcher::Normals::Central) w.probe_evaluations += 6;
                 }
         return w;
     };

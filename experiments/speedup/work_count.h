@@ -1,8 +1,8 @@
 // The arithmetic work of a render, for comparing achieved throughput with the FP32 peak
 // (issue 6): whole-scene SDF evaluations (the march steps, plus each hit's surface work as the
 // march parameters do it: the refinement's and AD normal's gradient evaluations, counted as
-// kGradientEvaluationCost evaluations each, its probes of d alone, or the 6 central-difference
-// probes) times a static count of floating-point operations per evaluation of the Program.
+// kGradientEvaluationCost evaluations each, or the 6 central-difference probes) times a static
+// count of floating-point operations per evaluation of the Program.
 //
 // Counting convention (textbook flops, as a peak figure counts an FMA as 2): +, -, *, /, sqrt,
 // min, max, floor and a comparison that selects a value each count 1; abs and negation count
@@ -23,9 +23,11 @@
 
 namespace speedup {
 
-// A gradient evaluation (marcher/eval_gradient.h) in evaluations: every operation acts on the
-// value and on three tangent components, so at least four times the value's flops (products
-// and quotients take more: a lower bound, like the rest of the count).
+// A gradient evaluation (marcher/eval_gradient.h) in evaluations: an estimate, not a bound.
+// Every operation acts on the value and on three tangent components, but by this file's
+// convention sums cost 4 times the value's flops, products and quotients about 10 times, and
+// a leaf's frame change none (it is done before seeding): a translated sphere's gradient is
+// 32 flops against 11, 2.9 times.
 inline constexpr int kGradientEvaluationCost = 4;
 
 // One SFU-style operation whose software expansion the count does not try to follow.
@@ -44,7 +46,7 @@ struct Work {
     std::int64_t march_evaluations = 0; // equals RenderStats::steps for scenes without clouds
     std::int64_t hits = 0;
     std::int64_t gradient_evaluations = 0; // refinement and AD normals (marcher/refine.h)
-    std::int64_t probe_evaluations = 0;    // of d alone: the refinement's probes, central normals
+    std::int64_t probe_evaluations = 0;    // of d alone: central-difference normals
     // Whole-scene evaluations, a gradient one counted as kGradientEvaluationCost.
     std::int64_t evaluations() const {
         return march_evaluations + probe_evaluations +
@@ -54,8 +56,9 @@ struct Work {
 
 // Marches every colour ray of the frame that settings give the Program (its camera pose at that
 // size, spp and seed: marcher/frame.h) with marcher::march and resolves each hit as
-// marcher::trace does (refine_hit, central normals), in parallel, counting evaluations and
-// hits. Cloud materials' texture samples are not counted.
+// marcher::trace does (refine_hit, central normals), with the frame's pixel angle as the
+// renderer has it (a footprint's threshold grows with it), in parallel, counting evaluations
+// and hits. Cloud materials' texture samples are not counted.
 Work count_work(const marcher::Program& prog, const marcher::MarchParams& mp,
                 const marcher::RenderSettings& settings);
 

@@ -91,11 +91,11 @@ TEST_CASE("the work count's march evaluations equal the CPU renderer's steps", "
     CHECK(w.hits > w.rays / 10);
     CHECK(w.hits < w.rays);
     // The precise preset refines every hit and takes its normal from the gradient: at least one
-    // gradient evaluation a hit, and, on spheres met at most incidences, Newton's few more (the
-    // refiner's caps allow 1 + 8 + 32 + 4); no central-difference probes.
+    // gradient evaluation a hit, and, on spheres, Newton's few more (the refiner's caps allow up
+    // to 76 on a hit's forward path); no central-difference probes.
     CHECK(w.gradient_evaluations >= w.hits);
     CHECK(w.gradient_evaluations <= 8 * w.hits);
-    CHECK(w.probe_evaluations < w.hits);
+    CHECK(w.probe_evaluations == 0);
     CHECK(w.evaluations() == w.march_evaluations + w.probe_evaluations +
                                  speedup::kGradientEvaluationCost * w.gradient_evaluations);
 
@@ -219,9 +219,9 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     s.gpu.push_back(g);
     r.sizes.push_back(s);
 
-    // 3 M march + 1 M d-only + 4 x 0.5 M gradient = 6,000,000 evaluations x 50 flops = 0.3 GFLOP in
-    // 2 ms = 150 GFLOP/s, 15 % of the peak; 800 ms / 2 ms = 400x the serial CPU, 400 / 2 = 200x the
-    // parallel one.
+    // 3 M march + 1 M central probes + 4 x 0.5 M gradient = 6,000,000 evaluations x 50 flops = 0.3
+    // GFLOP in 2 ms = 150 GFLOP/s, 15 % of the peak; 800 ms / 2 ms = 400x the serial CPU, 400 / 2 =
+    // 200x the parallel one.
     const std::string md = speedup::to_markdown(r);
     CAPTURE(md);
     CHECK(md.find("| 64x64 | 16x4 | 8 | 2.0000 [1.0000, 3.0000] | 0.800 | 0.400 | 400.0 | 200.0 "

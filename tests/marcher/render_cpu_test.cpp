@@ -3,11 +3,16 @@
 #include "marcher/pixel.h"
 #include "marcher/preset.h"
 #include "marcher/render_cpu.h"
+#include "marcher/store_pixel.h"
+#include "scenes/loader.h"
+#include "tests/support/scene_files.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 using Catch::Matchers::WithinAbs;
@@ -147,6 +152,64 @@ TEST_CASE("the batched renderer equals render_pixel, the GPU kernel's path, bit 
             REQUIRE(img.rgb[3 * i + 2] == px.color.z);
             REQUIRE(img.steps[i] == float(px.center.steps));
             REQUIRE(img.z[i] == (px.center.hit ? px.center.t : marcher::kMissDepth));
+        }
+    }
+}
+
+TEST_CASE("on every shipped scene and march setting, the batched renderer equals render_pixel",
+          "[render][batch]") {
+    // The batched tracer (trace_batch.cpp: batched march, batched refinement and gradients,
+    // batched central normals) against the one-ray path of the GPU kernel, every AOV plane
+    // compared bit for bit, on each setting that takes another branch of the hit's resolution.
+    struct Setting {
+        const char* name;
+        marcher::Preset preset;
+    };
+    std::vector<Setting> settings{{"precise", marcher::precise_preset()},
+                                  {"paper", marcher::paper_preset()}};
+    settings.push_back({"AD normals, unrefined", marcher::precise_preset()});
+    settings.back().preset.march.refine = false;
+    settings.push_back({"refined, central normals", marcher::precise_preset()});
+    settings.back().preset.march.normals = marcher::Normals::Central;
+    settings.push_back({"refined from inside (min step)", marcher::precise_preset()});
+    settings.back().preset.march.min_step = 1e-3f;
+    settings.push_back({"footprint", marcher::precise_preset()});
+    settings.back().preset.march.footprint = 1.0f;
+
+    const auto files = test::json_files_in(std::filesystem::path(test::kSourceDir) / "scenes");
+    REQUIRE(files.size() >= 8);
+    for (const auto& file : files) {
+        for (const Setting& st : settings) {
+            DYNAMIC_SECTION(file.filename().string() << ", " << st.name) {
+                const scene::Scene scn = scene::load_scene(file.string());
+                const auto prog = marcher::compile(scn, st.preset.compile);
+                const marcher::RenderSettings rs{16, 10, 2, 7};
+                Planes img(rs.width, rs.height);
+                marcher::render_cpu(*prog, st.preset.march, rs, img.view());
+                const marcher::Frame frame = marcher::make_frame(*prog, rs);
+                const marcher::MarchParams mp = marcher::params_for_frame(st.preset.march, frame);
+                Planes one(rs.width, rs.height);
+                for (int y = 0; y < img.h; ++y)
+                    for (int x = 0; x < img.w; ++x)
+                        marcher::store_pixel(one.view(), x, y,
+                                             marcher::render_pixel(*prog, frame, mp, x, y, true),
+                                             *prog);
+                int differing = 0;
+                for (int y = 0; y < img.h; ++y)
+                    for (int x = 0; x < img.w; ++x) {
+                        const size_t i = img.at(x, y);
+                        bool same = img.z[i] == one.z[i] && img.mask[i] == one.mask[i] &&
+                                    img.steps[i] == one.steps[i] && img.id[i] == one.id[i];
+                        for (size_t k = 3 * i; k < 3 * i + 3; ++k)
+                            same =
+                                same && img.rgb[k] == one.rgb[k] && img.normal[k] == one.normal[k];
+                        if (!same && ++differing <= 3) {
+                            CAPTURE(x, y, img.z[i], one.z[i], img.normal[3 * i], one.normal[3 * i]);
+                            FAIL_CHECK("batched pixel differs from render_pixel");
+                        }
+                    }
+                CHECK(differing == 0);
+            }
         }
     }
 }
