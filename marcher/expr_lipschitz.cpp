@@ -134,7 +134,8 @@ LipschitzCertificate certify_lipschitz(const scene::Expression& e, float ball_ra
             out.converged = true;
             break;
         }
-        if (out.boxes + 2 > options.max_boxes) break; // a split evaluates two halves
+        if (out.boxes + 2 > options.max_boxes) break;                // a split evaluates two halves
+        if (!std::isfinite(top.upper) && top.size < 1e-9 * r) break; // splitting won't help
         const Item it = top;
         heap.pop();
         int axis = 0;

@@ -11,9 +11,11 @@
 // box with the largest upper bound (unbounded ones first, larger before smaller) is split in
 // half across its longest side; halves that miss the ball are dropped. It stops when that
 // largest upper bound is within `tolerance` of the best lower bound, or when `max_boxes`
-// boxes have been evaluated. The certified bound is the largest upper bound of the boxes
-// left, which together cover the ball: for two points of the ball the segment between them
-// crosses boxes each of which bounds f's slope, so it is a Lipschitz bound over the ball.
+// boxes have been evaluated, or when an unbounded box is 1e-9 of the radius wide (a point
+// singularity, which more boxes would only narrow down). The certified bound is the largest upper
+// bound of the boxes left, which together cover the ball: for two points of the ball the segment
+// between them crosses boxes each of which bounds f's slope, so it is a Lipschitz bound over the
+// ball.
 //
 // Refusal. Where the largest upper bound is still infinite when the budget is spent, there
 // is no certificate: the refusal names the node that made that box unbounded (its
