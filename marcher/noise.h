@@ -276,17 +276,29 @@ MARCH_HD inline float to_unit(float n) {
 // Generic: for a Dual argument the quadrant k comes from the value, and the gradient is the
 // derivative of the polynomial that gives the value (within 3.2e-7 of cos x for
 // |x| <= 1000, sampled; gradient_test.cpp demands 1e-6 up to 100).
-template <Real S>
-MARCH_HD inline S noise_sin(S x) {
+//
+// noise_cos is the same reduction one quadrant on (cos x = sin(x + pi/2), with the pi/2 added
+// to the exact quadrant count rather than to the rounded argument), so it is as accurate.
+template <int kQuarterTurns, Real S>
+MARCH_HD inline S noise_sin_quadrant(S x) {
     const float k = glm::floor(math::value(x) * 0.636619772f + 0.5f); // round(x / (pi/2))
     const S r = ((x - k * 1.5703125f) - k * 4.837512969970703125e-4f) - k * 7.54978995489188216e-8f;
     const S r2 = r * r;
     const S s = r + r * r2 * (-1.66666546e-1f + r2 * (8.33216087e-3f + r2 * -1.95152959e-4f));
     const S c = 1.0f - 0.5f * r2 +
                 r2 * r2 * (4.16666457e-2f + r2 * (-1.38873163e-3f + r2 * 2.44331571e-5f));
-    const float q = k - 4.0f * glm::floor(0.25f * k); // quadrant k mod 4, exact while |k| < 2^24
+    const float kq = kQuarterTurns == 0 ? k : k + float(kQuarterTurns); // exact, |k| < 2^24
+    const float q = kq - 4.0f * glm::floor(0.25f * kq);                 // quadrant mod 4
     const S v = (q == 0.0f || q == 2.0f) ? s : c;
     return math::clamp((q >= 2.0f) ? -v : v, -1.0f, 1.0f);
+}
+template <Real S>
+MARCH_HD inline S noise_sin(S x) {
+    return noise_sin_quadrant<0>(x);
+}
+template <Real S>
+MARCH_HD inline S noise_cos(S x) {
+    return noise_sin_quadrant<1>(x);
 }
 
 // Parameters of Gardner's texture. n: number of sines per axis (clamped to 4..7); fx, fy:
