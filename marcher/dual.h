@@ -19,10 +19,15 @@
 // - abs at 0, sqrt and length at 0, pow at 0, acos at +-1 and atan2 at the origin: gradient
 //   zero (a subgradient for abs and length; the one-sided derivatives there are infinite or
 //   direction-dependent);
-// - floor: gradient zero (it is piecewise constant).
-// There is no Dual sin or cos: the SDFs take sines from noise.h's noise_sin, which is generic
-// and differentiates its own polynomial; a Dual sin built on sinf would bring back sinf's
-// double-precision slow path on the device.
+// - floor, sign and step: gradient zero (they are piecewise constant); fract and mod: the
+//   gradient of the continuous piece (fract's is the argument's), their jumps ignored;
+// - asin at +-1 as acos; pow(a, b) with a <= 0: the exponent's term zero (log a does not
+//   exist there), and at a = 0 the whole gradient zero.
+// fract, mod, mix and smoothstep are one generic formula each (GLSL's, as GLM writes it), so
+// their float and Dual values agree by construction.
+// There is no Dual sin or cos: the SDFs take sines from noise.h's noise_sin and noise_cos,
+// which are generic and differentiate their own polynomial; a Dual sin built on sinf would
+// bring back sinf's double-precision slow path on the device.
 #pragma once
 
 #include "marcher/hd.h"
@@ -77,6 +82,8 @@ template <class V>
 using scalar_of = std::remove_cvref_t<decltype(std::declval<V>().x)>;
 template <class S>
 using vec2_of = std::conditional_t<std::same_as<S, Dual>, DualVec2, glm::vec2>;
+template <class S>
+using vec3_of = std::conditional_t<std::same_as<S, Dual>, DualVec3, glm::vec3>;
 
 // ---------------------------------------------------------------------------------------------
 // Dual arithmetic (value first, then the product and quotient rules). A mirrored operand
@@ -286,6 +293,22 @@ MARCH_HD MARCH_INLINE float pow(float a, float e) {
 MARCH_HD MARCH_INLINE float acos(float a) {
     return glm::acos(a);
 }
+MARCH_HD MARCH_INLINE float asin(float a) {
+    return glm::asin(a);
+}
+MARCH_HD MARCH_INLINE float atan(float a) {
+    return glm::atan(a);
+}
+MARCH_HD MARCH_INLINE float exp(float a) {
+    return glm::exp(a);
+}
+MARCH_HD MARCH_INLINE float sign(float a) {
+    return a > 0.0f ? 1.0f : (a < 0.0f ? -1.0f : 0.0f);
+}
+// GLSL's step: 0 where x < edge, else 1 (so 1 where either is NaN).
+MARCH_HD MARCH_INLINE float step(float edge, float x) {
+    return x < edge ? 0.0f : 1.0f;
+}
 MARCH_HD MARCH_INLINE float atan2(float y, float x) {
     return glm::atan(y, x);
 }
@@ -348,9 +371,54 @@ MARCH_HD inline Dual acos(Dual a) {
     const float s = 1.0f - a.v * a.v;
     return {glm::acos(a.v), s > 0.0f ? a.g * (-1.0f / glm::sqrt(s)) : glm::vec3(0.0f)};
 }
+MARCH_HD inline Dual asin(Dual a) {
+    const float s = 1.0f - a.v * a.v;
+    return {glm::asin(a.v), s > 0.0f ? a.g * (1.0f / glm::sqrt(s)) : glm::vec3(0.0f)};
+}
+MARCH_HD inline Dual atan(Dual a) {
+    return {glm::atan(a.v), a.g / (1.0f + a.v * a.v)};
+}
+MARCH_HD inline Dual exp(Dual a) {
+    const float v = glm::exp(a.v);
+    return {v, a.g * v};
+}
+// d(a^b) = b a^(b-1) da + a^b log(a) db.
+MARCH_HD inline Dual pow(Dual a, Dual b) {
+    const float v = glm::pow(a.v, b.v);
+    if (a.v > 0.0f) return {v, a.g * (b.v * (v / a.v)) + b.g * (v * glm::log(a.v))};
+    return {v, a.v < 0.0f ? a.g * (b.v * (v / a.v)) : glm::vec3(0.0f)};
+}
+MARCH_HD inline Dual clamp(Dual a, Dual lo, Dual hi) {
+    return min(max(a, lo), hi);
+}
+MARCH_HD inline Dual sign(Dual a) {
+    return Dual(sign(a.v));
+}
+MARCH_HD inline Dual step(Dual edge, Dual x) {
+    return Dual(step(edge.v, x.v));
+}
 MARCH_HD inline Dual atan2(Dual y, Dual x) {
     const float r2 = x.v * x.v + y.v * y.v;
     return {glm::atan(y.v, x.v), r2 > 0.0f ? (x.v * y.g - y.v * x.g) / r2 : glm::vec3(0.0f)};
+}
+
+// GLSL's formulas, generic (GLM's fract, mod, mix and smoothstep compute the same).
+template <Real S>
+MARCH_HD inline S fract(S a) {
+    return a - floor(a);
+}
+template <Real S>
+MARCH_HD inline S mod(S a, S b) {
+    return a - b * floor(a / b);
+}
+template <Real S>
+MARCH_HD inline S mix(S a, S b, S t) {
+    return a + (b - a) * t;
+}
+template <Real S>
+MARCH_HD inline S smoothstep(S e0, S e1, S x) {
+    const S t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
 }
 
 // Dual vectors. Values from GLM on the values, so dot and length round as glm::dot and
