@@ -129,7 +129,8 @@ marchlab_test(marcher_tests marcher
   marcher/cloud_test.cpp
   marcher/bounds_test.cpp
   marcher/gradient_test.cpp
-  marcher/refine_test.cpp)
+  marcher/refine_test.cpp
+  marcher/expr_eval_test.cpp)
 target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
