@@ -22,6 +22,15 @@ if(MARCHLAB_HAVE_CUDA)
                         marchlab_test_paths)
   add_test(NAME cuda_kernel_resources COMMAND cuda_kernel_resources)
   set_tests_properties(cuda_kernel_resources PROPERTIES SKIP_RETURN_CODE 77 LABELS cuda)
+  # The expression evaluator as device code, under the render kernel's ptxas rules (no double,
+  # no spills), so CI's build checks it without a GPU.
+  add_executable(cuda_expr_eval cuda/expr_eval_device_test.cu)
+  target_link_libraries(cuda_expr_eval PRIVATE marchlab_cuda marchlab_marcher CUDA::cudart_static)
+  target_compile_options(cuda_expr_eval PRIVATE
+    --expt-relaxed-constexpr -diag-suppress=20012 --fmad=false
+    -Xptxas=--warn-on-double-precision-use,--warn-on-spills,--warning-as-error)
+  add_test(NAME cuda_expr_eval_agrees_with_host COMMAND cuda_expr_eval)
+  set_tests_properties(cuda_expr_eval_agrees_with_host PROPERTIES SKIP_RETURN_CODE 77 LABELS cuda)
 endif()
 
 # The minimal build (CMakeLists.txt, for GPU machines) has those alone: they need no Catch2.
