@@ -33,6 +33,9 @@ std::optional<Ball> local_ball(const scene::Shape& shape) {
         return Ball{{}, p->radius + std::abs(p->amplitude)};
     if (const auto* p = std::get_if<scene::PerlinSphere>(&shape))
         return Ball{{}, p->radius + std::abs(p->amplitude) * kPerlinBound};
+    // Outside its ball a function surface's value is the distance to the ball (eval.h).
+    if (const auto* f = std::get_if<scene::FunctionSurface>(&shape))
+        return Ball{{}, f->bound_radius};
     if (const auto* m = std::get_if<scene::Mandelbulb>(&shape))
         return Ball{{}, std::pow(2.0f, 1.0f / (m->power - 1.0f)) + 0.5f};
     return std::nullopt; // plane, infinite cylinder
@@ -48,6 +51,9 @@ int leaf_cost(const scene::Shape& shape) {
     if (std::holds_alternative<scene::PerlinSphere>(shape) ||
         std::holds_alternative<scene::Mandelbulb>(shape))
         return 50;
+    // About one sphere per four instructions of its code, and the ball test before it.
+    if (const auto* f = std::get_if<scene::FunctionSurface>(&shape))
+        return 2 + int(f->expression.nodes.size()) / 4;
     return 2; // box, prism, capped cylinder
 }
 

@@ -152,6 +152,9 @@ private:
     static void leaf(Instr& in, const scene::Mandelbulb& m) {
         in.op = Op::Mandelbulb, in.param = glm::vec4(m.power, float(m.iterations), m.bailout, 0.0f);
     }
+    static void leaf(Instr&, const scene::FunctionSurface&) {
+        throw CompileError("function surfaces are not compiled yet");
+    }
     static void leaf(Instr&, const scene::Csg&) {}
 
     Program& prog_;

@@ -83,6 +83,10 @@ LeafInfo leaf_info(const scene::Node& n) {
         info.distance = DistanceClass::Bound;
         info.why = "d / L, L = 1 + |amplitude| frequency L_fbm = " +
                    num(marcher::perlin_sphere_lipschitz(q->amplitude, q->frequency, q->octaves));
+    } else if (const auto* f = std::get_if<scene::FunctionSurface>(&n.shape)) {
+        info.distance = DistanceClass::Bound;
+        info.why = f->lipschitz ? "f / L, L = " + num(*f->lipschitz) + " (declared)"
+                                : std::string("f / L, L certified by the compiler (\"auto\")");
     } else if (std::holds_alternative<scene::Mandelbulb>(n.shape)) {
         info.distance = DistanceClass::Estimate;
         info.why = "the distance estimator 0.5 ln(r) r / dr, not a proven bound";

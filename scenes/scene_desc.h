@@ -5,6 +5,8 @@
 // degrees, full sizes spelled out in field names). Host-only; no renderer logic lives here.
 #pragma once
 
+#include "scenes/expression.h"
+
 #include <glm/glm.hpp>
 
 #include <cstdint>
@@ -153,6 +155,18 @@ struct Mandelbulb {
     float bailout = 2.0f;
 };
 
+// A surface written in the scene file: the zero set of an SDF expression over the local point
+// (scenes/README.md, "Expression language"). The marcher divides its value by `lipschitz`, a
+// bound on |grad f| over the ball of `bound_radius` at the origin, which must contain the
+// surface: outside that ball the distance to the ball is used instead (marcher/eval.h), so
+// neither the value nor the bound is trusted where the author made no claim.
+struct FunctionSurface {
+    std::string sdf;                // the text, as written (for messages and the exporters)
+    Expression expression;          // its syntax tree
+    std::optional<float> lipschitz; // > 0; absent: "auto", certified by the compiler
+    float bound_radius = 1.0f;      // > 0
+};
+
 enum class CsgOp { Union, Intersection, Difference };
 struct Node;
 // Union, intersection or difference (first child minus all the others) of >= 1 children.
@@ -165,7 +179,7 @@ struct Csg {
 };
 
 using Shape = std::variant<Sphere, Box, TriangularPrism, CappedCylinder, Pyramid, InfiniteCylinder,
-                           Plane, PerturbedSphere, PerlinSphere, Mandelbulb, Csg>;
+                           Plane, PerturbedSphere, PerlinSphere, Mandelbulb, FunctionSurface, Csg>;
 
 struct Node {
     Shape shape;

@@ -1,5 +1,7 @@
 #include "scenes/surface_reader.h"
 
+#include "scenes/expression_parser.h"
+
 #include <stdexcept>
 #include <vector>
 
@@ -65,6 +67,30 @@ Shape read_mandelbulb(ObjectReader& r) {
     return m;
 }
 
+// sdf: parse errors keep their column, under the field's path. lipschitz: a positive number
+// or "auto". bound: {"radius": r > 0}, the only shape of bound so far.
+Shape read_function(ObjectReader& r) {
+    FunctionSurface f;
+    f.sdf = r.string("sdf");
+    try {
+        f.expression = parse_expression(f.sdf);
+    } catch (const ExpressionError& e) {
+        r.ctx().fail(r.at("sdf"), e.what());
+    }
+    const json& l = r.require("lipschitz", "a positive number or \"auto\"");
+    if (!(l.is_string() && l.get<std::string>() == "auto")) {
+        if (!l.is_number())
+            r.ctx().fail(r.at("lipschitz"),
+                         "expected a positive number or \"auto\", got " + show(l));
+        f.lipschitz = r.ctx().number(l, r.at("lipschitz"), Sign::Positive);
+    }
+    ObjectReader b(r.ctx(), r.require("bound", "an object {\"radius\": r}"), r.at("bound"),
+                   "a bound");
+    b.keys({"radius"});
+    f.bound_radius = b.number("radius", Sign::Positive);
+    return f;
+}
+
 Shape csg(CsgOp op, bool smooth) {
     Csg c;
     c.op = op;
@@ -101,6 +127,7 @@ const std::vector<SurfaceType>& surface_types() {
          {"radius", "amplitude", "frequency", "octaves"},
          read_perlin_sphere},
         {"mandelbulb", Mandelbulb{}, {"power", "iterations", "bailout"}, read_mandelbulb},
+        {"function", FunctionSurface{}, {"sdf", "lipschitz", "bound"}, read_function},
         {"union", csg(CsgOp::Union, false), {"children"}, nullptr},
         {"intersection", csg(CsgOp::Intersection, false), {"children"}, nullptr},
         {"difference", csg(CsgOp::Difference, false), {"children"}, nullptr},

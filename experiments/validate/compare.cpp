@@ -122,6 +122,10 @@ bool local_box(const scene::Shape& s, glm::dvec3& lo, glm::dvec3& hi) {
         const double r = x->radius + std::abs(x->amplitude);
         return lo = glm::dvec3(-r), hi = glm::dvec3(r), true;
     }
+    if (const auto* x = std::get_if<scene::FunctionSurface>(&s)) {
+        const double r = x->bound_radius; // the surface lies inside its ball
+        return lo = glm::dvec3(-r), hi = glm::dvec3(r), true;
+    }
     if (std::holds_alternative<scene::Mandelbulb>(s))
         return lo = glm::dvec3(-1.2), hi = glm::dvec3(1.2), true;
     if (const auto* x = std::get_if<scene::Sphere>(&s))

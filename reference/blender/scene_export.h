@@ -22,7 +22,7 @@
 //   pyramid
 // CSG is Blender's Boolean modifier (exact solver); difference is the first child minus the
 // others, as in the scene format. Refused (Unsupported, naming the node): smooth blends with
-// k > 0, displaced spheres, the Mandelbulb and cloud materials.
+// k > 0, displaced spheres, the Mandelbulb, function surfaces and cloud materials.
 //
 // Each surface's `deviation` is an upper bound on how far its mesh lies from the true surface:
 // the largest distance between a face's plane and the curved surface its vertices lie on,

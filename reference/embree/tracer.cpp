@@ -140,7 +140,8 @@ int EmbreeTracer::add(const scene::Node& n, const SimilarityD& parent, int mater
     } else {
         if (std::holds_alternative<scene::PerturbedSphere>(n.shape) ||
             std::holds_alternative<scene::PerlinSphere>(n.shape) ||
-            std::holds_alternative<scene::Mandelbulb>(n.shape))
+            std::holds_alternative<scene::Mandelbulb>(n.shape) ||
+            std::holds_alternative<scene::FunctionSurface>(n.shape))
             throw UnsupportedScene(n.path + ": " + scene::shape_type_name(n.shape) +
                                    " has no analytic form");
         const auto& model = materials_[size_t(material)].model;

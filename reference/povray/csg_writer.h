@@ -19,7 +19,7 @@
 namespace reference::povray {
 
 // Writes s.surfaces[i]. Throws Unsupported, naming the node, for a leaf with no exact object
-// (Perlin sphere, Mandelbulb) or a material with no texture.
+// (Perlin sphere, Mandelbulb, function surface) or a material with no texture.
 void write_exact_surface(const scene::Scene& s, size_t i, std::ostream& out);
 
 } // namespace reference::povray

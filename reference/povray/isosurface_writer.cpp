@@ -91,7 +91,7 @@ Aabb bounds(const scene::Node& n, double c) {
                 const double edge = (double(p->offset) + cl) * double(p->normal[i]);
                 (p->normal[i] > 0 ? b.hi[i] : b.lo[i]) = edge;
             }
-    } // Perlin sphere, Mandelbulb: refused before their bounds are wanted.
+    } // Perlin sphere, Mandelbulb, function: refused before their bounds are wanted.
     return b.mapped(n.transform);
 }
 
@@ -258,6 +258,9 @@ private:
                    num(p->amplitude) + " * " + sine("x") + " * " + sine("y") + " * " + sine("z") +
                    ") / " + num(lipschitz) + ")";
         }
+        if (std::holds_alternative<scene::FunctionSurface>(sh))
+            throw Unsupported(n.path + ": POV-Ray output of function surfaces is not yet written "
+                                       "(it will be an SDL isosurface of the same expression)");
         throw Unsupported(n.path + ": " + scene::shape_type_name(sh) +
                           " has no POV-Ray isosurface function (only exact objects, smooth CSG "
                           "and the perturbed sphere are written)");

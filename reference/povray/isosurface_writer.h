@@ -56,7 +56,8 @@ public:
     IsosurfaceWriter(const scene::Scene& s, std::ostream& out) : s_(s), out_(out) {}
 
     // Writes s.surfaces[i]. Throws Unsupported, naming the node, for a leaf with no function
-    // (Perlin sphere, Mandelbulb), two materials in one surface, or a material with no texture.
+    // (Perlin sphere, Mandelbulb, function surface), two materials in one surface, or a material
+    // with no texture.
     void surface(size_t i);
 
 private:

@@ -23,8 +23,9 @@
 // of the scene's SDF written as SDL functions (isosurface_writer.h). Geometry::Isosurface writes
 // every top-level surface so, to check the function translation against the exact objects.
 //
-// Refused (Unsupported, naming the node path): the Perlin sphere and the Mandelbulb (neither
-// an exact object nor an isosurface function here) and cloud materials.
+// Refused (Unsupported, naming the node path): function surfaces (not yet written), the
+// Perlin sphere and the Mandelbulb (neither an exact object nor an isosurface function here)
+// and cloud materials.
 //
 // Shading. Materials are declared textures (material_writer.h). Lights are parallel lights of
 // colour `color intensity`. The scene has no shadows: every object is `no_shadow` (not the
