@@ -1,9 +1,16 @@
 #include "marcher/compile.h"
 
 #include "marcher/bounds.h"
+#include "marcher/expr_compile.h"
+#include "marcher/expr_lipschitz.h"
 #include "marcher/node_transform.h"
 #include "marcher/sdf_procedural.h"
 
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace marcher {
@@ -29,10 +36,43 @@ bool is_hard_union(const scene::Csg& c) {
     return c.op == scene::CsgOp::Union && !(c.smooth && c.k > 0.0f);
 }
 
+// The Lipschitz bound of each function surface, by node: the declared one, or for "auto" the
+// certified one, computed once per compile (certification takes up to a second) although the
+// code is emitted up to twice.
+using LipschitzBounds = std::map<const scene::Node*, float>;
+
+void function_bounds(const scene::Scene& scene, const scene::Node& n, LipschitzBounds& out,
+                     std::vector<FunctionReport>& report) {
+    if (const auto* csg = std::get_if<scene::Csg>(&n.shape)) {
+        for (const auto& c : csg->children) function_bounds(scene, c, out, report);
+        return;
+    }
+    const auto* f = std::get_if<scene::FunctionSurface>(&n.shape);
+    if (!f) return;
+    FunctionReport r{n.path, 0.0f, !f->lipschitz, ""};
+    if (f->lipschitz) {
+        r.lipschitz = *f->lipschitz;
+    } else {
+        const LipschitzCertificate c = certify_lipschitz(f->expression, f->bound_radius);
+        if (c.refusal) {
+            std::ostringstream radius;
+            radius << f->bound_radius;
+            throw CompileError(scene.source + ": " + n.path +
+                               ".lipschitz: cannot certify \"auto\" over the ball of radius " +
+                               radius.str() + ": sdf: " + c.refusal->message);
+        }
+        // Rounded up to a float, so the step never exceeds what the certificate allows.
+        r.lipschitz = std::nextafter(float(c.bound), std::numeric_limits<float>::infinity());
+        r.certificate = describe(c);
+    }
+    out[&n] = r.lipschitz;
+    report.push_back(std::move(r));
+}
+
 class Emitter {
 public:
-    Emitter(Program& prog, const std::string& source, bool bounds)
-        : prog_(prog), source_(source), bounds_(bounds) {}
+    Emitter(Program& prog, const std::string& source, bool bounds, const LipschitzBounds& lipschitz)
+        : prog_(prog), source_(source), bounds_(bounds), lipschitz_(lipschitz) {}
 
     // `guardable`: n is an operand of a hard union after its first, where a Bound may skip it.
     void node(const scene::Node& n, const Xf& parent, int inherited_material, int surface,
@@ -70,7 +110,10 @@ public:
         in.xf.scale = xf.s;
         in.xf.to_local = glm::transpose(xf.r) * (1.0f / xf.s);
         in.translate_only = xf.s == 1.0f && xf.r == glm::mat3(1.0f);
-        std::visit([&](const auto& shape) { leaf(in, shape); }, n.shape);
+        if (const auto* f = std::get_if<scene::FunctionSurface>(&n.shape))
+            function(in, *f, n);
+        else
+            std::visit([&](const auto& shape) { leaf(in, shape); }, n.shape);
         // Over-relaxation's overlap test is only sound for bounds (march.h).
         if (const float k = estimate_step_factor(in.op); k > 0.0f)
             in.inv_lipschitz = k, prog_.all_bounds = false;
@@ -152,14 +195,27 @@ private:
     static void leaf(Instr& in, const scene::Mandelbulb& m) {
         in.op = Op::Mandelbulb, in.param = glm::vec4(m.power, float(m.iterations), m.bailout, 0.0f);
     }
-    static void leaf(Instr&, const scene::FunctionSurface&) {
-        throw CompileError("function surfaces are not compiled yet");
+    static void leaf(Instr&, const scene::FunctionSurface&) {} // function() below
+
+    // Lowered into the Program's pool; its errors (code or stack too large) name the node.
+    void function(Instr& in, const scene::FunctionSurface& f, const scene::Node& n) {
+        try {
+            const ExprCode c =
+                append_expression(prog_.expr, prog_.expr_count, lower_expression(f.expression));
+            in.op = Op::Function;
+            in.param =
+                glm::vec4(f.bound_radius, float(c.begin), float(c.count), float(c.stack_depth));
+        } catch (const std::invalid_argument& e) {
+            throw CompileError(source_ + ": " + n.path + ".sdf: " + e.what());
+        }
+        in.inv_lipschitz = 1.0f / lipschitz_.at(&n);
     }
     static void leaf(Instr&, const scene::Csg&) {}
 
     Program& prog_;
     const std::string& source_;
     bool bounds_;
+    const LipschitzBounds& lipschitz_;
     int depth_ = 0;
 };
 
@@ -194,9 +250,9 @@ Material convert(const scene::Material& m) {
     return out;
 }
 
-void code(Program& prog, const scene::Scene& scene, bool bounds) {
-    prog.count = 0, prog.stack_depth = 0, prog.all_bounds = true;
-    Emitter emit(prog, scene.source, bounds);
+void code(Program& prog, const scene::Scene& scene, bool bounds, const LipschitzBounds& lipschitz) {
+    prog.count = 0, prog.stack_depth = 0, prog.all_bounds = true, prog.expr_count = 0;
+    Emitter emit(prog, scene.source, bounds, lipschitz);
     for (size_t i = 0; i < scene.surfaces.size(); ++i) {
         emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);
         if (i > 0) emit.top_level_union(scene.surfaces[i]);
@@ -205,7 +261,13 @@ void code(Program& prog, const scene::Scene& scene, bool bounds) {
 
 } // namespace
 
-std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options) {
+std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options,
+                                 CompileReport* report) {
+    LipschitzBounds lipschitz;
+    CompileReport local;
+    for (const auto& s : scene.surfaces)
+        function_bounds(scene, s, lipschitz, (report ? *report : local).functions);
+
     auto prog = std::make_unique<Program>();
     if (scene.materials.size() > size_t(kMaxMaterials))
         throw CompileError(scene.source + ": materials: more than " +
@@ -235,7 +297,7 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
 
     // Without bounds first: that is the scene's own size, and its errors are the user's. If
     // the bounds then overflow the program, the scene is rendered without them.
-    code(*prog, scene, false);
+    code(*prog, scene, false, lipschitz);
     prog->options = {.bounds = false, .clip = false};
     if (options.clip) {
         build_regions(scene, prog->regions);
@@ -243,10 +305,10 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
     }
     if (options.bounds) {
         try {
-            code(*prog, scene, true);
+            code(*prog, scene, true, lipschitz);
             prog->options.bounds = true;
         } catch (const CompileError&) {
-            code(*prog, scene, false);
+            code(*prog, scene, false, lipschitz);
         }
     }
     return prog;

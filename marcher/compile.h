@@ -7,6 +7,8 @@
 
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace marcher {
 
@@ -16,8 +18,23 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// What compile() decided that the scene did not state: the Lipschitz bound of each function
+// surface (declared, or certified for "auto" by marcher/expr_lipschitz.h), in program order.
+// The Program holds each as 1 / L in its leaf; this keeps the node and the certificate.
+struct FunctionReport {
+    std::string path;        // the node's JSON path
+    float lipschitz = 0.0f;  // the L its value is divided by
+    bool certified = false;  // "auto"
+    std::string certificate; // certified: describe()'s line (bound, sampled maximum, boxes)
+};
+struct CompileReport {
+    std::vector<FunctionReport> functions;
+};
+
 // The scene's image settings (size, spp, seed) are not compiled in: each render is given its
-// own (frame.h), the scene file's or others.
-std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options = {});
+// own (frame.h), the scene file's or others. A function surface with "lipschitz": "auto"
+// whose bound cannot be certified is a CompileError naming the node and the reason.
+std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options = {},
+                                 CompileReport* report = nullptr);
 
 } // namespace marcher

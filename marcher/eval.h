@@ -8,6 +8,7 @@
 #pragma once
 
 #include "marcher/csg.h"
+#include "marcher/expr_eval.h"
 #include "marcher/program.h"
 #include "marcher/sdf.h"
 #include "marcher/sdf_procedural.h"
@@ -56,6 +57,16 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
                         ? S(0.0f)
                         : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
+    } else if constexpr (op == Op::Function) {
+        // f / L bounds the distance to the zero set only where L bounds |grad f| on the segment
+        // to the nearest surface point: inside the ball (convex, and it holds the surface).
+        // Outside it the surface is at least |p| - R away, which is the bound there; it also
+        // keeps Op::Bound's and the ray regions' contract (bounds.h) with the ball itself.
+        // The two meet discontinuously at |p| = R (f / L need not be 0 there), which sphere
+        // tracing does not mind: each side is a lower bound of the same distance.
+        const S len = math::length(p);
+        d = len > a.x ? len - a.x
+                      : expr_eval(prog.expr, function_code(in), prog.noise, p) * in.inv_lipschitz;
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
         d = sdMandelbulb(p, a.x, int(a.y), a.z, in.inv_lipschitz);
     return d * in.xf.scale;
@@ -126,6 +137,8 @@ MARCH_HD inline auto dispatch(Op op, F&& f) {
         return f.template operator()<Op::PerlinSphere>();
     case Op::Mandelbulb:
         return f.template operator()<Op::Mandelbulb>();
+    case Op::Function:
+        return f.template operator()<Op::Function>();
     case Op::Union:
         return f.template operator()<Op::Union>();
     case Op::Intersection:

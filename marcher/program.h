@@ -11,6 +11,7 @@
 
 #include "marcher/camera.h"
 #include "marcher/compile_options.h"
+#include "marcher/expr_code.h"
 #include "marcher/hd.h"
 #include "marcher/material.h"
 #include "marcher/noise.h"
@@ -33,6 +34,7 @@ enum class Op : unsigned char {
     PerturbedSphere,  // radius, amplitude, frequency, phase
     PerlinSphere,     // radius, amplitude, frequency, octaves
     Mandelbulb,       // power, iterations, bailout
+    Function,         // ball radius, then its ExprCode's begin, count, stack_depth (function_code)
     // binary combinators; param.x holds k for the smooth ones
     Union,
     Intersection,
@@ -63,10 +65,17 @@ struct Instr {
     std::int16_t skip = 0;       // Bound: length of the guarded subtree
     glm::vec4 param{0.0f};
     Similarity xf; // leaves: world to local
-    // leaves: 1 / L of the local function (displaced spheres), or the step factor of an
-    // estimate that is not a proven bound (the Mandelbulb)
+    // leaves: 1 / L of the local function (displaced spheres; function surfaces, L declared or
+    // certified by compile()), or the step factor of an estimate that is not a proven bound
+    // (the Mandelbulb)
     float inv_lipschitz = 1.0f;
 };
+
+// A Function leaf's code in Program::expr. Held in param as floats (exact: all are <= 256) so
+// that Instr keeps its size for the 512 leaves that are not functions.
+MARCH_HD inline ExprCode function_code(const Instr& in) {
+    return {std::int32_t(in.param.y), std::int32_t(in.param.z), std::int32_t(in.param.w)};
+}
 
 // Capacities. Far beyond the paper's scenes; compile() refuses scenes that exceed them.
 inline constexpr int kMaxInstructions = 512;
@@ -98,7 +107,11 @@ struct Program {
     Light lights[kMaxLights];
     glm::vec3 ambient{1.0f};
     Background background;
-    PerlinTable noise; // for Perlin-displaced surfaces and Perlin clouds
+    PerlinTable noise; // for Perlin-displaced surfaces, noise() in functions, Perlin clouds
+
+    // The code of every Function leaf, one pool (expr_code.h says why).
+    int expr_count = 0;
+    ExprInstr expr[kMaxExprCode];
 
     CameraPose camera; // the image size, spp and seed are the render's (frame.h)
 };

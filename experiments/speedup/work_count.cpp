@@ -81,6 +81,8 @@ int leaf_flops(const marcher::Instr& in) {
             2 + 1 + 2 + T + 1 + T + 1 + T + 4 + 2 + 4 * kNoiseSin + 2 + 3 + 3 + kLength3;
         return T + 2 + kLength3 + 2 + kLength3 + iterations * per_iteration + 1 + T + 3;
     }
+    case Op::Function: // |p| and the ball test, then about two flops per instruction
+        return kLength3 + 1 + 2 * int(in.param.z) + 1;
     default:
         return 0;
     }
