@@ -58,15 +58,24 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
                         : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
     } else if constexpr (op == Op::Function) {
-        // f / L bounds the distance to the zero set only where L bounds |grad f| on the segment
-        // to the nearest surface point: inside the ball (convex, and it holds the surface).
-        // Outside it the surface is at least |p| - R away, which is the bound there; it also
-        // keeps Op::Bound's and the ray regions' contract (bounds.h) with the ball itself.
-        // The two meet discontinuously at |p| = R (f / L need not be 0 there), which sphere
-        // tracing does not mind: each side is a lower bound of the same distance.
+        // f / L bounds the distance to the zero set S only where L bounds |grad f| on the
+        // segment to the nearest surface point: inside the ball (convex, and it holds S).
+        // Outside it, with q = R p / |p| the nearest point of the ball: projecting onto a convex
+        // set is 1-Lipschitz and fixes S, so dist(p, S) >= dist(q, S) >= f(q) / L, and S is at
+        // least |p| - R away. The larger of the two is the bound there; f(q) is what keeps a
+        // ray from stopping on the ball itself (|p| - R -> 0 there), so beyond 0.1 R, where
+        // that cannot happen, |p| - R alone serves and f is not evaluated. Either way the value
+        // is >= |p| - R, which keeps Op::Bound's and the ray regions' contract (bounds.h).
         const S len = math::length(p);
-        d = len > a.x ? len - a.x
-                      : expr_eval(prog.expr, function_code(in), prog.noise, p) * in.inv_lipschitz;
+        const float r = a.x;
+        const S far = len - r;
+        if (far > 0.1f * r)
+            d = far;
+        else if (far > 0.0f)
+            d = math::max(far, expr_eval(prog.expr, function_code(in), prog.noise, p * (r / len)) *
+                                   in.inv_lipschitz);
+        else
+            d = expr_eval(prog.expr, function_code(in), prog.noise, p) * in.inv_lipschitz;
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
         d = sdMandelbulb(p, a.x, int(a.y), a.z, in.inv_lipschitz);
     return d * in.xf.scale;
