@@ -141,7 +141,8 @@ marchlab_test(marcher_tests marcher
   marcher/refine_test.cpp
   marcher/expr_enclosure_test.cpp
   marcher/expr_eval_test.cpp
-  marcher/expr_lipschitz_test.cpp)
+  marcher/expr_lipschitz_test.cpp
+  marcher/function_surface_test.cpp)
 target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
@@ -212,6 +213,12 @@ endif()
 # disagreement <= 0.00115 %, the 3 pixels of 512^2 it was; results/validation/precise/).
 # boxes.json is judged on its own below: its ground plane runs to the horizon, where a float
 # camera ray's direction alone moves the depth by more than that.
+# A scene file of function surfaces (one declared bound, one "auto") renders from the CLI.
+add_test(NAME render_function_scene
+         COMMAND marchlab render tests/data/function_scene.json
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/function_scene.png
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(render_function_scene PROPERTIES LABELS experiments)
 add_test(NAME validate_canonical_scenes_precise
          COMMAND marchlab validate scenes/spheres.json scenes/primitives.json scenes/csg.json
                  --width 512 --height 512 --preset precise
