@@ -36,15 +36,15 @@ bool is_hard_union(const scene::Csg& c) {
     return c.op == scene::CsgOp::Union && !(c.smooth && c.k > 0.0f);
 }
 
-// The Lipschitz bound of each function surface, by node: the declared one, or for "auto" the
-// certified one, computed once per compile (certification takes up to a second) although the
-// code is emitted up to twice.
-using LipschitzBounds = std::map<const scene::Node*, float>;
+// The Lipschitz bound of each function surface, by node path (unique in a scene), from
+// function_lipschitz(), computed once per compile (certification takes up to a second) although
+// the code is emitted up to twice.
+using LipschitzBounds = std::map<std::string, float>;
 
-void function_bounds(const scene::Scene& scene, const scene::Node& n, LipschitzBounds& out,
+void function_bounds(const scene::Scene& scene, const scene::Node& n,
                      std::vector<FunctionReport>& report) {
     if (const auto* csg = std::get_if<scene::Csg>(&n.shape)) {
-        for (const auto& c : csg->children) function_bounds(scene, c, out, report);
+        for (const auto& c : csg->children) function_bounds(scene, c, report);
         return;
     }
     const auto* f = std::get_if<scene::FunctionSurface>(&n.shape);
@@ -65,7 +65,6 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n, LipschitzB
         r.lipschitz = std::nextafter(float(c.bound), std::numeric_limits<float>::infinity());
         r.certificate = describe(c);
     }
-    out[&n] = r.lipschitz;
     report.push_back(std::move(r));
 }
 
@@ -208,7 +207,7 @@ private:
         } catch (const std::invalid_argument& e) {
             throw CompileError(source_ + ": " + n.path + ".sdf: " + e.what());
         }
-        in.inv_lipschitz = 1.0f / lipschitz_.at(&n);
+        in.inv_lipschitz = 1.0f / lipschitz_.at(n.path);
     }
     static void leaf(Instr&, const scene::Csg&) {}
 
@@ -261,12 +260,19 @@ void code(Program& prog, const scene::Scene& scene, bool bounds, const Lipschitz
 
 } // namespace
 
+std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene) {
+    std::vector<FunctionReport> out;
+    for (const auto& s : scene.surfaces) function_bounds(scene, s, out);
+    return out;
+}
+
 std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options,
                                  CompileReport* report) {
-    LipschitzBounds lipschitz;
     CompileReport local;
-    for (const auto& s : scene.surfaces)
-        function_bounds(scene, s, lipschitz, (report ? *report : local).functions);
+    std::vector<FunctionReport>& functions = (report ? *report : local).functions;
+    functions = function_lipschitz(scene);
+    LipschitzBounds lipschitz;
+    for (const auto& f : functions) lipschitz[f.path] = f.lipschitz;
 
     auto prog = std::make_unique<Program>();
     if (scene.materials.size() > size_t(kMaxMaterials))

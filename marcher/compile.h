@@ -31,6 +31,11 @@ struct CompileReport {
     std::vector<FunctionReport> functions;
 };
 
+// The Lipschitz bound of every function surface, in program order, as compile() divides by
+// it: the declared one, or "auto"'s certified one (rounded up to a float). Throws CompileError
+// where "auto" cannot be certified. For the exporters, which need the same L (render/).
+std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene);
+
 // The scene's image settings (size, spp, seed) are not compiled in: each render is given its
 // own (frame.h), the scene file's or others. A function surface with "lipschitz": "auto"
 // whose bound cannot be certified is a CompileError naming the node and the reason.

@@ -6,6 +6,7 @@
 #include "reference/blender/render_blender.h"
 #include "reference/embree/render_embree.h"
 #include "reference/povray/render_povray.h"
+#include "render/certified_scene.h"
 #include "render/resources.h"
 
 namespace render {
@@ -50,17 +51,20 @@ bool cuda_available(std::string* description) {
 
 namespace {
 
-std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req) {
+std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req, Outcome& out) {
     try {
-        return marcher::compile(s, req.compile);
+        marcher::CompileReport report;
+        auto prog = marcher::compile(s, req.compile, &report);
+        out.functions = std::move(report.functions);
+        return prog;
     } catch (const marcher::CompileError& e) {
         throw Unsupported(e.what());
     }
 }
 
 Outcome render_cpu(const scene::Scene& s, const Request& req) {
-    const auto prog = compile(s, req);
     Outcome out;
+    const auto prog = compile(s, req, out);
     out.compiled = prog->options;
     const Crop region = req.crop.value_or(Crop{0, 0, s.image.width, s.image.height});
     out.image = image::AovImage(region.width, region.height, req.aovs);
@@ -117,12 +121,15 @@ Outcome render_povray(const scene::Scene& s, const Request& req) {
     return reference_outcome(Backend::Povray, s, req, [&](Outcome& out) {
         try {
             const auto st = reference::povray::render_povray(
-                s, out.image, external_options<reference::povray::PovrayOptions>(req));
+                with_certified_lipschitz(s, &out.functions), out.image,
+                external_options<reference::povray::PovrayOptions>(req));
             out.seconds = st.seconds, out.rays = st.rays;
         } catch (const reference::povray::Unsupported& e) {
             throw Unsupported(s.source + ": " + e.what() +
-                              " (the POV-Ray reference renders analytic scenes, smooth blends and "
-                              "perturbed spheres)");
+                              " (the POV-Ray reference renders analytic scenes, smooth blends, "
+                              "perturbed spheres and function surfaces)");
+        } catch (const marcher::CompileError& e) { // "auto" not certified
+            throw Unsupported(e.what());
         } catch (const reference::ToolError& e) {
             throw Unsupported(s.source + ": " + e.what());
         }
@@ -147,8 +154,8 @@ Outcome render_blender(const scene::Scene& s, const Request& req) {
 
 Outcome render_cuda(const scene::Scene& s, const Request& req) {
 #ifdef MARCHLAB_HAVE_CUDA
-    const auto prog = compile(s, req);
     Outcome out;
+    const auto prog = compile(s, req, out);
     out.compiled = prog->options;
     out.used = Backend::Cuda;
     out.image = image::AovImage(s.image.width, s.image.height, req.aovs);

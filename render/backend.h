@@ -3,6 +3,7 @@
 #pragma once
 
 #include "image/aov_image.h"
+#include "marcher/compile.h"
 #include "marcher/compile_options.h"
 #include "marcher/march.h"
 #include "scenes/scene_desc.h"
@@ -60,6 +61,9 @@ struct Outcome {
     // cpu and cuda: the compile options the Program applied (Program::options), which may be
     // fewer than Request::compile asked for.
     std::optional<marcher::CompileOptions> compiled;
+    // cpu, cuda and povray: the Lipschitz bound of each function surface, declared or certified
+    // for "auto" (marcher/compile.h); POV-Ray divides by the marcher's (render/certified_scene.h).
+    std::vector<marcher::FunctionReport> functions;
     // Blender, per pixel: the depth error its tessellation and sampling explain, and the part
     // that tessellation alone explains (reference/blender/render_blender.h).
     std::vector<float> depth_bound, tessellation_bound;

@@ -10,6 +10,7 @@
 #include "reference/embree/tracer.h"
 #include "reference/povray/isosurface_writer.h"
 #include "reference/povray/sdl_writer.h"
+#include "render/certified_scene.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -73,7 +74,7 @@ DistanceClass worse(DistanceClass a, DistanceClass b) {
 }
 
 // The leaf's distance class, as marcher/sdf.h and sdf_procedural.h document it.
-LeafInfo leaf_info(const scene::Node& n) {
+LeafInfo leaf_info(const scene::Node& n, const std::vector<marcher::FunctionReport>& functions) {
     LeafInfo info{n.path, scene::shape_type_name(n.shape), DistanceClass::Exact, ""};
     if (const auto* p = std::get_if<scene::PerturbedSphere>(&n.shape)) {
         info.distance = DistanceClass::Bound;
@@ -85,8 +86,12 @@ LeafInfo leaf_info(const scene::Node& n) {
                    num(marcher::perlin_sphere_lipschitz(q->amplitude, q->frequency, q->octaves));
     } else if (const auto* f = std::get_if<scene::FunctionSurface>(&n.shape)) {
         info.distance = DistanceClass::Bound;
-        info.why = f->lipschitz ? "f / L, L = " + num(*f->lipschitz) + " (declared)"
-                                : std::string("f / L, L certified by the compiler (\"auto\")");
+        const auto r = std::find_if(functions.begin(), functions.end(),
+                                    [&](const auto& fr) { return fr.path == n.path; });
+        if (f->lipschitz || r == functions.end())
+            info.why = "f / L, L = " + num(f->lipschitz.value_or(0.0f)) + " (declared)";
+        else
+            info.why = "f / L, L = " + num(r->lipschitz) + " (\"auto\": " + r->certificate + ")";
     } else if (std::holds_alternative<scene::Mandelbulb>(n.shape)) {
         info.distance = DistanceClass::Estimate;
         info.why = "the distance estimator 0.5 ln(r) r / dr, not a proven bound";
@@ -109,6 +114,7 @@ struct Walk {
     const scene::Scene& s;
     SurfaceInfo& out;
     std::vector<const scene::Node*>& leaves; // every leaf of the scene, in program order
+    const std::vector<marcher::FunctionReport>& functions; // compile()'s Lipschitz bounds
 
     // Returns the node's class and fills `why` with what makes it one.
     DistanceClass node(const scene::Node& n, int material, std::string& why) {
@@ -116,7 +122,7 @@ struct Walk {
         const auto* csg = std::get_if<scene::Csg>(&n.shape);
         if (!csg) {
             leaves.push_back(&n);
-            LeafInfo info = leaf_info(n);
+            LeafInfo info = leaf_info(n, functions);
             const std::string& name = s.materials[size_t(material)].name;
             if (std::find(out.materials.begin(), out.materials.end(), name) == out.materials.end())
                 out.materials.push_back(name);
@@ -261,6 +267,7 @@ struct Analysis {
     SceneReport report;
     std::unique_ptr<marcher::Program> prog;
     std::vector<const scene::Node*> leaves; // program order
+    marcher::CompileReport compiled;
 };
 
 Analysis analyse(const scene::Scene& s, const scene::ImageSettings& image,
@@ -270,7 +277,7 @@ Analysis analyse(const scene::Scene& s, const scene::ImageSettings& image,
     r.source = s.source;
     r.image = image;
     try {
-        a.prog = marcher::compile(s, opt.preset.compile);
+        a.prog = marcher::compile(s, opt.preset.compile, &a.compiled);
     } catch (const marcher::CompileError& e) {
         throw Unsupported(e.what());
     }
@@ -283,7 +290,7 @@ Analysis analyse(const scene::Scene& s, const scene::ImageSettings& image,
         info.type = scene::shape_type_name(n.shape);
         if (const auto* csg = std::get_if<scene::Csg>(&n.shape); csg && csg->smooth)
             info.k = csg->k;
-        Walk walk{s, info, a.leaves};
+        Walk walk{s, info, a.leaves, a.compiled.functions};
         info.distance = walk.node(n, -1, info.why);
         info.bounds = marcher::bounding_ball(n, marcher::Xf{});
         r.leaves += int(info.leaves.size());
@@ -527,10 +534,11 @@ std::vector<ReferenceSupport> reference_support(const scene::Scene& s) {
     out.push_back(dry_run<std::runtime_error>(Backend::Embree, [&] {
         const reference::EmbreeTracer tracer(s); // refuses in its constructor
     }));
-    out.push_back(dry_run<reference::povray::Unsupported>(Backend::Povray, [&] {
+    // std::runtime_error: the writer's Unsupported, and an "auto" bound not certified.
+    out.push_back(dry_run<std::runtime_error>(Backend::Povray, [&] {
         reference::povray::SdlOptions o;
         o.trace_file.clear(); // the scene alone
-        (void)reference::povray::to_sdl(s, o);
+        (void)reference::povray::to_sdl(with_certified_lipschitz(s), o);
     }));
     if (out.back().renders)
         for (size_t i = 0; i < s.surfaces.size(); ++i)

@@ -218,6 +218,7 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
         params["march"] = run_info::to_json(req.march);
         params["compile"] = run_info::to_json(result.compiled.value_or(req.compile));
     }
+    if (!result.functions.empty()) params["functions"] = run_info::to_json(result.functions);
     const image::Metadata meta = {{"Software", "marchlab " MARCHLAB_VERSION},
                                   {"marchlab:command", run_info::command_line(inv.argc, inv.argv)},
                                   {"marchlab:build", run_info::build_json().dump()},
@@ -281,6 +282,10 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (a.quiet) return;
+    for (const auto& f : result.functions) // what "auto" became, for the author of the function
+        if (f.certified)
+            std::printf("%s: \"lipschitz\": \"auto\" certified L = %.9g (%s)\n", f.path.c_str(),
+                        double(f.lipschitz), f.certificate.c_str());
     std::printf("%s: %dx%d%s, %d spp, %.3f s", a.scene.c_str(), image.width, image.height,
                 crop_note(crop).c_str(), image.spp, result.seconds);
     if (marcher) std::printf(", %.2f Mrays/s", mrays); // the references count no rays

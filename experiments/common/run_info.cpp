@@ -71,4 +71,15 @@ nlohmann::json to_json(const marcher::Preset& p) {
     return {{"compile", to_json(p.compile)}, {"march", to_json(p.march)}};
 }
 
+nlohmann::json to_json(const std::vector<marcher::FunctionReport>& functions) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& f : functions) {
+        nlohmann::json j = {
+            {"path", f.path}, {"lipschitz", f.lipschitz}, {"certified", f.certified}};
+        if (f.certified) j["certificate"] = f.certificate;
+        out.push_back(std::move(j));
+    }
+    return out;
+}
+
 } // namespace run_info

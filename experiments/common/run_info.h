@@ -2,6 +2,7 @@
 // compiler, flags), the host (name, CPU, threads) and the parameters.
 #pragma once
 
+#include "marcher/compile.h"
 #include "marcher/preset.h"
 
 #include <nlohmann/json.hpp>
@@ -27,5 +28,7 @@ nlohmann::json to_json(const marcher::MarchParams& mp);
 nlohmann::json to_json(const marcher::CompileOptions& co);
 // {"compile": ..., "march": ...}
 nlohmann::json to_json(const marcher::Preset& p);
+// Each function surface's Lipschitz bound: [{"path", "lipschitz", "certified"[, "certificate"]}].
+nlohmann::json to_json(const std::vector<marcher::FunctionReport>& functions);
 
 } // namespace run_info

@@ -200,3 +200,26 @@ TEST_CASE("an output named as another's staging file is refused, and nothing is 
     CHECK(r.output.find("its staging name") != std::string::npos);
     CHECK(std::filesystem::is_empty(dir.path()));
 }
+
+TEST_CASE("render says what \"auto\" certified, and records every function surface's bound",
+          "[cli]") {
+    test::TempDir dir;
+    const auto r = test::run_command(kBin + " render " + std::string(test::kSourceDir) +
+                                     "/tests/data/function_scene.json --width 16 --height 12 -o " +
+                                     dir.file("f.png") + " --stats-json " + dir.file("f.json"));
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    // surfaces[1] is a torus, an exact SDF: |grad f| = 1, which the certificate must not undercut.
+    CHECK(r.output.find("surfaces[1]: \"lipschitz\": \"auto\" certified L = 1.0000001") !=
+          std::string::npos);
+    std::ifstream js(dir.file("f.json"));
+    const auto f = nlohmann::json::parse(js)["parameters"]["functions"];
+    REQUIRE(f.size() == 2);
+    CHECK(f[0]["path"] == "surfaces[0]");
+    CHECK(f[0]["lipschitz"].get<double>() == double(1.6f)); // as declared
+    CHECK(f[0]["certified"] == false);
+    CHECK(f[1]["path"] == "surfaces[1]");
+    CHECK(f[1]["certified"] == true);
+    CHECK(f[1]["lipschitz"].get<double>() >= 1.0);
+    CHECK(f[1]["certificate"].get<std::string>().find("certified") == 0);
+}

@@ -318,6 +318,19 @@ TEST_CASE("every other leaf and combinator agrees with central differences", "[g
         {"Mandelbulb", R"([{"type": "mandelbulb", "power": 8, "iterations": 10, "bailout": 2,
            "material": "white", "transform": {"rotate": [20, 0, 0]}}])",
          vec3(-1.1f), vec3(1.1f), 3e-4f, 1e-2, 200},
+        // Sampled inside and outside the ball (R = 1.1), where the leaf is max(|p| - R, f(q) / L)
+        // and, beyond 0.1 R, |p| - R: each branch's derivative, through the transform.
+        {"function surface, rotated and scaled",
+         R"j([{"type": "function", "sdf": "length(x, y, z) - 1 + 0.05*sin(7*x)*sin(7*y)*sin(7*z)",
+           "lipschitz": 1.4, "bound": {"radius": 1.1}, "material": "white",
+           "transform": {"rotate": [10, 20, 30], "scale": 0.9, "translate": [0.1, 0, 0]}}])j",
+         vec3(-1.3f), vec3(1.3f), 2e-3f, 1e-3, 300},
+        {"function surface in a smooth union",
+         R"j([{"type": "smooth_union", "k": 0.3, "material": "white", "children": [
+           {"type": "function", "sdf": "length(length(x, z) - 0.6, y) - 0.25", "lipschitz": "auto",
+            "bound": {"radius": 0.9}, "transform": {"rotate": [60, 0, 0]}},
+           {"type": "sphere", "radius": 0.4, "transform": {"translate": [0.5, 0.3, 0]}}]}])j",
+         vec3(-1.2f), vec3(1.2f), 1e-2f, 1e-3, 300},
         {"smooth union", R"([{"type": "smooth_union", "k": 0.4, "material": "white", "children": [
            {"type": "sphere", "radius": 0.6, "transform": {"translate": [-0.35, 0, 0]}},
            {"type": "box", "half_extents": [0.3, 0.4, 0.3], "transform": {"translate": [0.4, 0.3, 0], "rotate": [0, 0, 20]}}]}])",

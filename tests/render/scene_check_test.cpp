@@ -3,6 +3,7 @@
 // sphere behind the camera, ...), and no warning on a clean scene.
 #include "render/scene_check.h"
 
+#include "render/certified_scene.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
 
@@ -444,4 +445,44 @@ TEST_CASE("reference_support is check's dry runs, for validate to ask", "[check]
     CHECK(support[0].refusal == "surfaces[0]: smooth_union with k > 0 has no analytic form");
     CHECK(support[1].renders); // POV-Ray: as an isosurface, the sphere exactly
     CHECK(support[1].isosurfaces == std::vector<int>{0});
+}
+
+TEST_CASE("a function surface's bound is reported as declared or as certified, and the references "
+          "get the certified one",
+          "[check]") {
+    // The torus |(|(x, z)| - 0.6, y)| - 0.25 is an exact SDF: |grad f| = 1 wherever it is
+    // smooth, so a sound certificate is at least 1, and the certifier's is tight.
+    const auto s = scene::parse_scene(test::scene_json(R"([
+        {"type": "function", "sdf": "length(x, y, z) - 0.5", "lipschitz": 1.25,
+         "bound": {"radius": 0.6}, "material": "n", "transform": {"translate": [-1, 0, -4]}},
+        {"type": "union", "material": "n", "children": [
+          {"type": "function", "sdf": "length(length(x, z) - 0.6, y) - 0.25", "lipschitz": "auto",
+           "bound": {"radius": 0.9}, "transform": {"translate": [1, 0, -4]}}]}])"),
+                                      "functions.json");
+    const auto r = render::check_scene(s, s.image);
+    REQUIRE(r.surfaces.size() == 2);
+    CHECK(r.surfaces[0].why == "surfaces[0]: function: f / L, L = 1.25 (declared)");
+    CHECK_THAT(r.surfaces[1].why, Catch::Matchers::StartsWith(
+                                      "surfaces[1].children[0]: function: f / L, L = 1 (\"auto\": "
+                                      "certified |grad f| <= 1"));
+
+    std::vector<marcher::FunctionReport> bounds;
+    const scene::Scene resolved = render::with_certified_lipschitz(s, &bounds);
+    REQUIRE(bounds.size() == 2);
+    CHECK(bounds[0].path == "surfaces[0]");
+    CHECK_FALSE(bounds[0].certified);
+    CHECK(bounds[1].path == "surfaces[1].children[0]");
+    CHECK(bounds[1].certified);
+    CHECK(bounds[1].lipschitz >= 1.0f);
+    CHECK(bounds[1].lipschitz <= 1.0f + 1e-6f);
+    const auto& declared = std::get<scene::FunctionSurface>(resolved.surfaces[0].shape);
+    CHECK(declared.lipschitz == 1.25f);
+    const auto& torus = std::get<scene::FunctionSurface>(
+        std::get<scene::Csg>(resolved.surfaces[1].shape).children[0].shape);
+    REQUIRE(torus.lipschitz);
+    CHECK(*torus.lipschitz == bounds[1].lipschitz); // compile()'s float, bit for bit
+    // Only the bound changed: the source scene keeps its "auto".
+    CHECK_FALSE(std::get<scene::FunctionSurface>(
+                    std::get<scene::Csg>(s.surfaces[1].shape).children[0].shape)
+                    .lipschitz);
 }

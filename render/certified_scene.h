@@ -1,0 +1,22 @@
+// The scene as the references must see it: each function surface's "lipschitz": "auto"
+// replaced by the bound the marcher's compiler certified for it (marcher::function_lipschitz,
+// the very float compile() divides by). The references never include marcher/, so they cannot
+// certify; yet a function surface's value is f / L, and where it meets another surface in a
+// smooth blend the reference must use the marcher's L to give the marcher's values. This is
+// where the two layers meet, above both.
+#pragma once
+
+#include "marcher/compile.h"
+#include "scenes/scene_desc.h"
+
+#include <vector>
+
+namespace render {
+
+// A copy of s with every "auto" bound resolved (s itself when it has none to resolve), and the
+// bounds of all function surfaces in `report` when given. Throws marcher::CompileError where
+// "auto" cannot be certified (its message names the node and the reason).
+scene::Scene with_certified_lipschitz(const scene::Scene& s,
+                                      std::vector<marcher::FunctionReport>* report = nullptr);
+
+} // namespace render
