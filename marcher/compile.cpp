@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -37,9 +38,22 @@ bool is_hard_union(const scene::Csg& c) {
 }
 
 // The Lipschitz bound of each function surface, by node path (unique in a scene), from
-// function_lipschitz(), computed once per compile (certification takes up to a second) although
-// the code is emitted up to twice.
+// function_lipschitz(), computed once per compile although the code is emitted up to twice.
 using LipschitzBounds = std::map<std::string, float>;
+
+// Certification is deterministic and takes up to seconds (a rounded box spends its whole box
+// budget), and one command compiles a scene several times (check, validate: the marcher and the
+// POV-Ray export), so each expression and ball is certified once per process.
+LipschitzCertificate certificate_of(const scene::FunctionSurface& f) {
+    static std::mutex mutex;
+    static std::map<std::pair<std::string, float>, LipschitzCertificate> memo;
+    auto key = std::make_pair(scene::to_string(f.expression), f.bound_radius);
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto it = memo.find(key);
+    if (it == memo.end())
+        it = memo.emplace(std::move(key), certify_lipschitz(f.expression, f.bound_radius)).first;
+    return it->second;
+}
 
 void function_bounds(const scene::Scene& scene, const scene::Node& n,
                      std::vector<FunctionReport>& report) {
@@ -53,7 +67,7 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n,
     if (f->lipschitz) {
         r.lipschitz = *f->lipschitz;
     } else {
-        const LipschitzCertificate c = certify_lipschitz(f->expression, f->bound_radius);
+        const LipschitzCertificate c = certificate_of(*f);
         if (c.refusal) {
             std::ostringstream radius;
             radius << f->bound_radius;

@@ -16,7 +16,7 @@
 namespace {
 
 const std::string kBin = test::kMarchlabBinary;
-const char* const kIds[] = {"fig1", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9"};
+const char* const kIds[] = {"fig1", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "functions"};
 // The figures with a footprint by default: those where results/figures/footprint.md measured
 // one closer to the 256-spp reference than the fixed threshold. None was, for Figures 8 and 9
 // (the only ones measured), at any lambda from 0.03 to 4.
