@@ -1,7 +1,7 @@
 // A certified bound on |grad f| for a function surface's expression over its bounding ball:
 // what `"lipschitz": "auto"` will give the compiler (issue 16), which divides the surface's
-// value by it so that sphere tracing never steps through the surface. Host only; not yet
-// called by the loader or the compiler.
+// value by it so that sphere tracing never steps through the surface. Host only; called by
+// marcher/compile.h (once per expression and ball in a process) when it lowers the surface.
 //
 // Branch and bound over boxes. The first box is the ball's bounding cube; each box gets an
 // upper bound on the Lipschitz constant of f over it from interval differentiation
@@ -31,6 +31,12 @@
 // everywhere, but on a box across a face both terms' gradients may be e_x, so it certifies
 // about 2 there (sound, twice the truth; the tolerance cannot be met and the budget ends it).
 // Noise bounds are those of noise.h's constant, whatever the table.
+//
+// What is certified is the expression with exact sin and cos; the evaluator computes them by
+// noise.h's polynomials, within about 1e-7 of them (marcher/expr_code.h). The marched value
+// then differs from the certified function's by that much times the coefficients in front of
+// them, far below the hit threshold (1e-5 in the precise preset), so no step that the bound
+// allows can cross the surface by more than that difference.
 #pragma once
 
 #include "scenes/expression.h"
