@@ -1,7 +1,8 @@
-// GPU and CPU images agree (the CUDA issue): the same scenes, the same sample positions, the
-// same marcher code, judged by tests/support/render_agreement.h (1e-3 per colour channel, 2e-6
-// of the depth, silhouette pixels excepted up to 0.1 % of the image; the header says why).
-// Exits 77 (CTest's skip code here) with the reason when no GPU is usable.
+// GPU and CPU images agree (the CUDA issue): the same scenes, function surfaces included, the
+// same sample positions, the same marcher code, judged by tests/support/render_agreement.h
+// (1e-3 per colour channel, 2e-6 of the depth, silhouette pixels excepted up to 0.1 % of the
+// image; the header says why). Exits 77 (CTest's skip code here) with the reason when no GPU
+// is usable.
 #include "cuda/render_cuda.h"
 #include "marcher/compile.h"
 #include "marcher/preset.h"
@@ -39,8 +40,8 @@ bool agree(const std::string& path) {
 int main() {
     test::gpu_or_skip();
     bool ok = true;
-    for (const char* name :
-         {"spheres", "primitives", "csg", "smooth", "boxes", "teaser", "clouds", "displacement"})
+    for (const char* name : {"spheres", "primitives", "csg", "smooth", "boxes", "teaser", "clouds",
+                             "displacement", "functions"})
         ok &= agree(std::string(test::kSourceDir) + "/scenes/" + name + ".json");
     return ok ? 0 : 1;
 }
