@@ -9,6 +9,8 @@
 #include "render/certified_scene.h"
 #include "render/resources.h"
 
+#include <chrono>
+
 namespace render {
 
 Backend parse_backend(const std::string& name) {
@@ -54,7 +56,10 @@ namespace {
 std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req, Outcome& out) {
     try {
         marcher::CompileReport report;
+        const auto start = std::chrono::steady_clock::now();
         auto prog = marcher::compile(s, req.compile, &report);
+        out.compile_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         out.functions = std::move(report.functions);
         return prog;
     } catch (const marcher::CompileError& e) {

@@ -50,7 +50,8 @@ struct Request {
 
 struct Outcome {
     image::AovImage image;
-    double seconds = 0.0;
+    double seconds = 0.0;         // the render alone
+    double compile_seconds = 0.0; // cpu and cuda: marcher::compile
     std::int64_t rays = 0;
     double mean_steps = 0.0; // marcher only
     int max_steps = 0;

@@ -13,6 +13,7 @@
 #include "render/scene_check.h"
 #include "scenes/loader.h"
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -139,11 +140,14 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
     }
 
     scene::Scene desc;
+    const auto load_start = std::chrono::steady_clock::now();
     try {
         desc = scene::load_scene(a.scene);
     } catch (const scene::SceneError& e) {
         throw CommandError(e.what());
     }
+    const double load_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     // The render settings: the scene file's, with the command line's overrides.
     const scene::ImageSettings image = a.image.apply(desc.image);
     std::optional<render::Crop> crop;
@@ -257,8 +261,10 @@ void run_render(const RenderArgs& a, const Invocation& inv) {
                                 {"date", run_info::utc_now()},
                                 {"parameters", params},
                                 {"outputs", a.outputs},
-                                {"seconds", result.seconds}};
+                                {"seconds", result.seconds},
+                                {"load_seconds", load_seconds}};
         if (marcher) {
+            stats["compile_seconds"] = result.compile_seconds;
             stats["rays"] = result.rays;
             stats["mrays_per_second"] = mrays;
             stats["steps_per_ray"] = {{"mean", result.mean_steps}, {"max", result.max_steps}};
