@@ -12,9 +12,11 @@
 namespace cuda_backend {
 namespace {
 
-// The Program lives in constant memory: every thread reads the same instruction at the same
-// time, which constant memory broadcasts. Stored as bytes (Program has default member
-// initialisers, which a __constant__ object may not).
+// The Program's header (counts, pointers, camera, background, noise table) lives in constant
+// memory, which broadcasts what every thread reads at once; its arrays (instructions,
+// materials, lights, expression code), as long as the scene needs, in global memory, where a
+// warp's threads reading the same instruction take one cached load. Stored as bytes (Program
+// has default member initialisers, which a __constant__ object may not).
 __constant__ alignas(16) unsigned char c_program[sizeof(marcher::Program)];
 static_assert(sizeof(marcher::Program) <= 64 * 1024, "the Program must fit in constant memory");
 
@@ -42,6 +44,46 @@ struct DeviceBuffer {
                   "cudaMemcpy");
     }
 };
+
+// A copy of a host array on the device, released on every path.
+template <class T>
+struct DeviceArray {
+    T* ptr = nullptr;
+    DeviceArray(const T* host, int count) {
+        if (count <= 0) return;
+        const size_t bytes = size_t(count) * sizeof(T);
+        check(cudaMalloc(&ptr, bytes), "cudaMalloc");
+        check(cudaMemcpy(ptr, host, bytes, cudaMemcpyHostToDevice), "cudaMemcpy");
+    }
+    ~DeviceArray() {
+        if (ptr) cudaFree(ptr);
+    }
+    DeviceArray(const DeviceArray&) = delete;
+    DeviceArray& operator=(const DeviceArray&) = delete;
+};
+
+// The Program's arrays on the device, and its header pointing at them.
+struct DeviceProgram {
+    DeviceArray<marcher::Instr> code;
+    DeviceArray<marcher::Material> materials;
+    DeviceArray<marcher::Light> lights;
+    DeviceArray<marcher::ExprInstr> expr;
+    marcher::Program header;
+    explicit DeviceProgram(const marcher::Program& p)
+        : code(p.code, p.count), materials(p.materials, p.material_count),
+          lights(p.lights, p.light_count), expr(p.expr, p.expr_count), header(p) {
+        header.code = code.ptr, header.materials = materials.ptr, header.lights = lights.ptr;
+        header.expr = expr.ptr;
+    }
+};
+
+// The bytes of the Program's arrays, as DeviceProgram will allocate them.
+size_t array_bytes(const marcher::Program& p) {
+    return size_t(p.count) * sizeof(marcher::Instr) +
+           size_t(p.material_count) * sizeof(marcher::Material) +
+           size_t(p.light_count) * sizeof(marcher::Light) +
+           size_t(p.expr_count) * sizeof(marcher::ExprInstr);
+}
 
 // One CUDA event, destroyed on every path (also when its partner's creation throws).
 struct Event {
@@ -143,24 +185,29 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                         std::to_string(res.registers) + " registers a thread, so at most " +
                         std::to_string(res.max_block_threads) + " fit in a block on this GPU");
     const auto t0 = std::chrono::steady_clock::now();
-    check(cudaMemcpyToSymbol(c_program, &prog, sizeof(marcher::Program)), "cudaMemcpyToSymbol");
 
     const size_t n = size_t(host.width) * size_t(host.height);
-    // The planes' size against the device's free memory first: one clear line, not an
-    // out-of-memory error from the third allocation.
+    // The planes' and the program's size against the device's free memory first: one clear
+    // line, not an out-of-memory error from the third allocation.
     const size_t planes = 3 + (host.z ? 1 : 0) + (host.normal ? 3 : 0) + (host.mask ? 1 : 0) +
                           (host.steps ? 1 : 0) + (host.id ? 1 : 0);
     size_t free_bytes = 0, total_bytes = 0;
     check(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
-    if (n * planes * sizeof(float) > free_bytes) {
-        char msg[200];
+    const size_t image_bytes = n * planes * sizeof(float), program_bytes = array_bytes(prog);
+    if (image_bytes + program_bytes > free_bytes) {
+        char msg[300];
         std::snprintf(msg, sizeof msg,
-                      "CUDA backend: a %dx%d image needs %.2f GiB of GPU memory, %.2f GiB free of "
-                      "%.2f GiB; render it smaller or on the CPU",
-                      host.width, host.height, double(n * planes * sizeof(float)) / (1 << 30),
+                      "CUDA backend: a %dx%d image and the scene's program (%d instructions) "
+                      "need %.2f GiB of GPU memory, %.2f GiB free of %.2f GiB; render it smaller "
+                      "or on the CPU",
+                      host.width, host.height, prog.count,
+                      double(image_bytes + program_bytes) / (1 << 30),
                       double(free_bytes) / (1 << 30), double(total_bytes) / (1 << 30));
         throw CudaError(msg);
     }
+    const DeviceProgram device_prog(prog);
+    check(cudaMemcpyToSymbol(c_program, &device_prog.header, sizeof(marcher::Program)),
+          "cudaMemcpyToSymbol");
     DeviceBuffer rgb(3 * n, true), z(n, host.z), normal(3 * n, host.normal), mask(n, host.mask),
         steps(n, host.steps), id(n, host.id);
     image::View dev_out{host.width, host.height, rgb.ptr,   z.ptr,

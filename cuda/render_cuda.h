@@ -1,5 +1,5 @@
 // The CUDA backend's host interface: one thread per pixel running the marcher's own
-// render_pixel() (the paper's Algorithm 1), with the Program in constant memory. No SDF,
+// render_pixel() (the paper's Algorithm 1), with the Program's header in constant memory. No SDF,
 // shading or sampling code lives in cuda/; it comes from marcher/ through MARCH_HD.
 //
 // This header has no CUDA types, so the rest of marchlab compiles without nvcc. When the

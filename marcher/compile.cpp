@@ -1,6 +1,7 @@
 #include "marcher/compile.h"
 
 #include "marcher/bounds.h"
+#include "marcher/compiled_program.h"
 #include "marcher/expr_compile.h"
 #include "marcher/expr_lipschitz.h"
 #include "marcher/node_transform.h"
@@ -84,8 +85,10 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n,
 
 class Emitter {
 public:
-    Emitter(Program& prog, const std::string& source, bool bounds, const LipschitzBounds& lipschitz)
-        : prog_(prog), source_(source), bounds_(bounds), lipschitz_(lipschitz) {}
+    Emitter(CompiledProgram& prog, const std::string& source, bool bounds,
+            const LipschitzBounds& lipschitz)
+        : prog_(prog), code_(prog.arrays().code), source_(source), bounds_(bounds),
+          lipschitz_(lipschitz) {}
 
     // `guardable`: n is an operand of a hard union after its first, where a Bound may skip it.
     void node(const scene::Node& n, const Xf& parent, int inherited_material, int surface,
@@ -93,8 +96,8 @@ public:
         int guard = -1;
         if (bounds_ && guardable && cost(n) >= kBoundWorthCost) {
             if (const auto ball = bounding_ball(n, parent)) {
-                guard = prog_.count;
-                Instr& b = push(n);
+                guard = int(code_.size());
+                Instr& b = push();
                 b.op = Op::Bound;
                 // Slack for float rounding, so a skipped subtree's computed value would also
                 // have exceeded the union's.
@@ -103,7 +106,7 @@ public:
             }
         }
         emit(n, parent, inherited_material, surface);
-        if (guard >= 0) prog_.code[guard].skip = static_cast<std::int16_t>(prog_.count - guard - 1);
+        if (guard >= 0) code_[size_t(guard)].skip = std::int32_t(code_.size()) - guard - 1;
     }
 
     void emit(const scene::Node& n, const Xf& parent, int inherited_material, int surface) {
@@ -116,9 +119,9 @@ public:
             }
             return;
         }
-        Instr& in = push(n);
-        in.material = static_cast<std::int16_t>(material);
-        in.surface = static_cast<std::int16_t>(surface);
+        Instr& in = push();
+        in.material = material;
+        in.surface = surface;
         in.xf.origin = xf.t;
         in.xf.scale = xf.s;
         in.xf.to_local = glm::transpose(xf.r) * (1.0f / xf.s);
@@ -134,20 +137,14 @@ public:
     }
 
     void top_level_union(const scene::Node& n) {
-        Instr& in = push(n);
+        Instr& in = push();
         in.op = Op::Union;
         grow(-1, n);
     }
 
 private:
-    Instr& push(const scene::Node& n) {
-        if (prog_.count >= kMaxInstructions)
-            throw CompileError(source_ + ": " + n.path + ": the scene needs more than " +
-                               std::to_string(kMaxInstructions) + " program instructions");
-        Instr& in = prog_.code[prog_.count++];
-        in = Instr{};
-        return in;
-    }
+    // The new instruction; valid until the next push.
+    Instr& push() { return code_.emplace_back(); }
 
     void grow(int delta, const scene::Node& n) {
         depth_ += delta;
@@ -159,7 +156,7 @@ private:
 
     // k is a length in the node's frame: in world units it scales with the node's transform.
     void combinator(const scene::Csg& c, const scene::Node& n, float scale) {
-        Instr& in = push(n);
+        Instr& in = push();
         using scene::CsgOp;
         if (c.smooth && c.k > 0.0f) {
             in.op = c.op == CsgOp::Union          ? Op::SmoothUnion
@@ -214,7 +211,7 @@ private:
     void function(Instr& in, const scene::FunctionSurface& f, const scene::Node& n) {
         try {
             const ExprCode c =
-                append_expression(prog_.expr, prog_.expr_count, lower_expression(f.expression));
+                append_expression(prog_.arrays().expr, lower_expression(f.expression));
             in.op = Op::Function;
             in.param =
                 glm::vec4(f.bound_radius, float(c.begin), float(c.count), float(c.stack_depth));
@@ -225,7 +222,8 @@ private:
     }
     static void leaf(Instr&, const scene::Csg&) {}
 
-    Program& prog_;
+    CompiledProgram& prog_;
+    std::vector<Instr>& code_;
     const std::string& source_;
     bool bounds_;
     const LipschitzBounds& lipschitz_;
@@ -263,13 +261,16 @@ Material convert(const scene::Material& m) {
     return out;
 }
 
-void code(Program& prog, const scene::Scene& scene, bool bounds, const LipschitzBounds& lipschitz) {
-    prog.count = 0, prog.stack_depth = 0, prog.all_bounds = true, prog.expr_count = 0;
+void code(CompiledProgram& prog, const scene::Scene& scene, bool bounds,
+          const LipschitzBounds& lipschitz) {
+    prog.stack_depth = 0, prog.all_bounds = true;
+    prog.arrays().code.clear(), prog.arrays().expr.clear();
     Emitter emit(prog, scene.source, bounds, lipschitz);
     for (size_t i = 0; i < scene.surfaces.size(); ++i) {
         emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);
         if (i > 0) emit.top_level_union(scene.surfaces[i]);
     }
+    prog.bind();
 }
 
 } // namespace
@@ -280,29 +281,19 @@ std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene) {
     return out;
 }
 
-std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options,
-                                 CompileReport* report) {
+std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene, const CompileOptions& options,
+                                         CompileReport* report) {
     CompileReport local;
     std::vector<FunctionReport>& functions = (report ? *report : local).functions;
     functions = function_lipschitz(scene);
     LipschitzBounds lipschitz;
     for (const auto& f : functions) lipschitz[f.path] = f.lipschitz;
 
-    auto prog = std::make_unique<Program>();
-    if (scene.materials.size() > size_t(kMaxMaterials))
-        throw CompileError(scene.source + ": materials: more than " +
-                           std::to_string(kMaxMaterials) + " materials");
-    if (scene.lights.size() > size_t(kMaxLights))
-        throw CompileError(scene.source + ": lights: more than " + std::to_string(kMaxLights) +
-                           " lights");
-
-    prog->material_count = int(scene.materials.size());
-    for (size_t i = 0; i < scene.materials.size(); ++i)
-        prog->materials[i] = convert(scene.materials[i]);
-    prog->light_count = int(scene.lights.size());
-    for (size_t i = 0; i < scene.lights.size(); ++i)
-        prog->lights[i] = {scene.lights[i].direction,
-                           scene.lights[i].color * scene.lights[i].intensity};
+    auto prog = std::make_unique<CompiledProgram>();
+    for (const auto& m : scene.materials) prog->arrays().materials.push_back(convert(m));
+    for (const auto& l : scene.lights)
+        prog->arrays().lights.push_back({l.direction, l.color * l.intensity});
+    prog->bind();
     prog->ambient = scene.ambient;
     prog->noise = make_perlin_table(scene.noise_seed);
     if (const auto* sky = std::get_if<scene::SkyBackground>(&scene.background)) {
@@ -315,8 +306,8 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
     const auto& cam = scene.camera;
     prog->camera = make_camera_pose(cam.lookfrom, cam.lookat, cam.vup, cam.vfov_deg);
 
-    // Without bounds first: that is the scene's own size, and its errors are the user's. If
-    // the bounds then overflow the program, the scene is rendered without them.
+    // Without bounds first: its errors (a stack too deep, an expression too long) are the
+    // user's. With them, a guard adds no stack depth, so it cannot fail where that did not.
     code(*prog, scene, false, lipschitz);
     prog->options = {.bounds = false, .clip = false};
     if (options.clip) {
@@ -324,12 +315,8 @@ std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions
         prog->options.clip = prog->regions.count > 0;
     }
     if (options.bounds) {
-        try {
-            code(*prog, scene, true, lipschitz);
-            prog->options.bounds = true;
-        } catch (const CompileError&) {
-            code(*prog, scene, false, lipschitz);
-        }
+        code(*prog, scene, true, lipschitz);
+        prog->options.bounds = true;
     }
     return prog;
 }

@@ -2,7 +2,7 @@
 // transforms into each leaf, and converts materials, lights, background and camera.
 #pragma once
 
-#include "marcher/program.h"
+#include "marcher/compiled_program.h"
 #include "scenes/scene_desc.h"
 
 #include <memory>
@@ -39,7 +39,8 @@ std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene);
 // The scene's image settings (size, spp, seed) are not compiled in: each render is given its
 // own (frame.h), the scene file's or others. A function surface with "lipschitz": "auto"
 // whose bound cannot be certified is a CompileError naming the node and the reason.
-std::unique_ptr<Program> compile(const scene::Scene& scene, const CompileOptions& options = {},
-                                 CompileReport* report = nullptr);
+std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene,
+                                         const CompileOptions& options = {},
+                                         CompileReport* report = nullptr);
 
 } // namespace marcher

@@ -2,15 +2,16 @@
 // code for a small stack machine, lowered by marcher/expr_compile.h and run by
 // marcher/expr_eval.h on host and device, in float or in Dual numbers (marcher/dual.h).
 //
-// Plain data, no pointers: the instructions will live in one array of marcher::Program, which
-// is copied byte for byte into device constant memory (64 KiB, of which a Program takes about
-// 50 today). Each function surface then holds an ExprCode, a view (begin, count) into that
-// shared pool, rather than an array of its own: an array per surface would charge every one
-// of the Program's 512 leaves the largest expression's size, while one pool costs 2 KiB once,
-// however many surfaces share it.
+// Plain data, no pointers: the instructions of every function surface of a Program live in
+// one array of it, Program::expr, a pool. Each function surface holds an ExprCode, a view
+// (begin, count) into that pool, rather than an array of its own: an array per surface would
+// charge every leaf of the Program the largest expression's size, while one pool costs only
+// what the expressions take, however many surfaces share it.
 //
-// Capacities. kMaxExprCode = 256 instructions for all function surfaces of a Program
-// together: the language's examples (scenes/README.md) take 9 to 41 each. kMaxExprStack = 32
+// Capacities. kMaxExprCode = 256 instructions per expression: the language's examples
+// (scenes/README.md) take 9 to 41 each, and the parser's depth limit (256 levels) already
+// bounds a chain of operators; the pool holds as many expressions as the scene has (up to
+// kMaxExprPool instructions, program.h). kMaxExprStack = 32
 // entries, as the SDF program's kMaxStack: the evaluator keeps one number per entry in a
 // local array (a Dual is 16 bytes, so a 512-byte stack frame a thread on the device), and 32
 // is far beyond what written expressions need: a chain of left-associative operators (a sum of

@@ -1,6 +1,9 @@
 #include "marcher/expr_compile.h"
 
 #include "marcher/expr_eval.h"
+#include "marcher/program.h"
+
+#include <cstdint>
 
 #include <algorithm>
 #include <stdexcept>
@@ -165,14 +168,13 @@ LoweredExpr lower_expression(const scene::Expression& e, bool fold) {
     return out;
 }
 
-ExprCode append_expression(ExprInstr (&pool)[kMaxExprCode], int& used, const LoweredExpr& code) {
+ExprCode append_expression(std::vector<ExprInstr>& pool, const LoweredExpr& code) {
     const int n = int(code.code.size());
-    if (n > kMaxExprCode - used)
+    if (std::int64_t(pool.size()) + n > kMaxExprPool)
         throw std::invalid_argument("the function surfaces need more than " +
-                                    std::to_string(kMaxExprCode) + " expression instructions");
-    const ExprCode view{used, n, code.stack_depth};
-    for (int k = 0; k < n; ++k) pool[used + k] = code.code[k];
-    used += n;
+                                    std::to_string(kMaxExprPool) + " expression instructions");
+    const ExprCode view{std::int32_t(pool.size()), n, code.stack_depth};
+    pool.insert(pool.end(), code.code.begin(), code.code.end());
     return view;
 }
 

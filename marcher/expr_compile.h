@@ -31,8 +31,8 @@ struct LoweredExpr {
 // fold = false keeps every node as its own instruction (for tests of the folding).
 LoweredExpr lower_expression(const scene::Expression& e, bool fold = true);
 
-// Appends `code` to a Program's pool, of which `used` instructions are taken, and returns its
-// view. Refuses (std::invalid_argument) when the pool cannot hold it.
-ExprCode append_expression(ExprInstr (&pool)[kMaxExprCode], int& used, const LoweredExpr& code);
+// Appends `code` to a Program's pool and returns its view. Refuses (std::invalid_argument)
+// when the pool would pass kMaxExprPool instructions (program.h).
+ExprCode append_expression(std::vector<ExprInstr>& pool, const LoweredExpr& code);
 
 } // namespace marcher

@@ -1,6 +1,10 @@
 // The compiled scene: flat plain data that the CPU renderer and the CUDA kernels evaluate
-// with the same code. No pointers, no virtual calls, no std:: containers: a Program is
-// copied byte for byte into device constant memory.
+// with the same code. No virtual calls, no std:: containers: a Program is a small header of
+// counts and pointers to its arrays (instructions, materials, lights, expression code), which
+// live where the renderer reads them: on the host in a CompiledProgram (compiled_program.h,
+// which compile() returns), on the device in global memory, the header itself in constant
+// memory (cuda/render_cuda.cu). Nothing is sized in advance: a scene's arrays are as long as
+// the scene needs, limited only by memory (compile.h says how that is checked).
 //
 // The SDF is a postfix program. Leaves push (distance, leaf index); combinators pop two and
 // push one. An n-ary CSG node of the scene file is emitted as a left fold of binary ops
@@ -60,9 +64,9 @@ MARCH_HD constexpr bool is_combinator(Op op) {
 struct Instr {
     Op op = Op::Union;
     bool translate_only = false; // leaves: xf is a pure translation (local = p - origin)
-    std::int16_t material = -1;  // leaves: index into Program::materials
-    std::int16_t surface = -1;   // leaves: index of the top-level surface it belongs to
-    std::int16_t skip = 0;       // Bound: length of the guarded subtree
+    std::int32_t material = -1;  // leaves: index into Program::materials
+    std::int32_t surface = -1;   // leaves: index of the top-level surface it belongs to
+    std::int32_t skip = 0;       // Bound: length of the guarded subtree
     glm::vec4 param{0.0f};
     Similarity xf; // leaves: world to local
     // leaves: 1 / L of the local function (displaced spheres; function surfaces, L declared or
@@ -71,17 +75,19 @@ struct Instr {
     float inv_lipschitz = 1.0f;
 };
 
-// A Function leaf's code in Program::expr. Held in param as floats (exact: all are <= 256) so
-// that Instr keeps its size for the 512 leaves that are not functions.
+// A Function leaf's code in Program::expr. Held in param as floats so that Instr keeps its
+// size for the leaves that are not functions: exact while the pool holds at most 2^24
+// instructions, which compile() checks (kMaxExprPool).
 MARCH_HD inline ExprCode function_code(const Instr& in) {
     return {std::int32_t(in.param.y), std::int32_t(in.param.z), std::int32_t(in.param.w)};
 }
 
-// Capacities. Far beyond the paper's scenes; compile() refuses scenes that exceed them.
-inline constexpr int kMaxInstructions = 512;
+// The one fixed capacity: the evaluation stack, a local array of every evaluator (a GPU
+// thread's registers and local memory). A union of any number of surfaces needs 2 entries
+// (left folds); only nesting through right operands deepens it. compile() refuses deeper.
 inline constexpr int kMaxStack = 32;
-inline constexpr int kMaxMaterials = 64;
-inline constexpr int kMaxLights = 16;
+// The expression pool's size, so that function_code's floats stay exact.
+inline constexpr int kMaxExprPool = 1 << 24;
 
 struct Program {
     // What compile() built into this, which may be less than it was asked for: bounds is
@@ -90,9 +96,9 @@ struct Program {
     // ray is marched from t = 0).
     CompileOptions options;
 
-    int count = 0;       // instructions used
-    int stack_depth = 0; // the largest evaluation stack the code needs (<= kMaxStack)
-    Instr code[kMaxInstructions];
+    int count = 0;         // instructions
+    int stack_depth = 0;   // the largest evaluation stack the code needs (<= kMaxStack)
+    Instr* code = nullptr; // count of them
     // False where a leaf is a distance estimate rather than a bound (the Mandelbulb). The
     // overlap test of over-relaxation (march.h) is only sound for bounds, so such a program is
     // marched with omega 1 whatever the parameters ask; and its hits are not refined
@@ -102,16 +108,16 @@ struct Program {
     RayRegions regions; // where rays can meet a surface; empty without bounds (ray_clip.h)
 
     int material_count = 0;
-    Material materials[kMaxMaterials];
+    Material* materials = nullptr;
     int light_count = 0;
-    Light lights[kMaxLights];
+    Light* lights = nullptr;
     glm::vec3 ambient{1.0f};
     Background background;
     PerlinTable noise; // for Perlin-displaced surfaces, noise() in functions, Perlin clouds
 
     // The code of every Function leaf, one pool (expr_code.h says why).
     int expr_count = 0;
-    ExprInstr expr[kMaxExprCode];
+    ExprInstr* expr = nullptr;
 
     CameraPose camera; // the image size, spp and seed are the render's (frame.h)
 };

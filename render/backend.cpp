@@ -53,7 +53,8 @@ bool cuda_available(std::string* description) {
 
 namespace {
 
-std::unique_ptr<marcher::Program> compile(const scene::Scene& s, const Request& req, Outcome& out) {
+std::unique_ptr<marcher::CompiledProgram> compile(const scene::Scene& s, const Request& req,
+                                                  Outcome& out) {
     try {
         marcher::CompileReport report;
         const auto start = std::chrono::steady_clock::now();

@@ -265,7 +265,7 @@ double max_cos_in_frustum(const Frustum& f, glm::dvec3 a) {
 
 struct Analysis {
     SceneReport report;
-    std::unique_ptr<marcher::Program> prog;
+    std::unique_ptr<marcher::CompiledProgram> prog;
     std::vector<const scene::Node*> leaves; // program order
     marcher::CompileReport compiled;
 };

@@ -46,7 +46,7 @@ constexpr int kFrames = 3;
 
 struct Target {
     scene::Scene desc;
-    std::unique_ptr<marcher::Program> prog;
+    std::unique_ptr<marcher::CompiledProgram> prog;
     std::vector<float> rgb; // touched once here, so no page faults land in the timing
     image::View view;
 };

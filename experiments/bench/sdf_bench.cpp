@@ -133,7 +133,7 @@ constexpr bool exact_match() {
 
 // A scene holding only the primitive, compiled as the CLI compiles scene files.
 template <class P>
-std::unique_ptr<marcher::Program> compile_one() {
+std::unique_ptr<marcher::CompiledProgram> compile_one() {
     scene::Scene s;
     s.source = "sdf_bench";
     s.materials = {scene::Material{"white", scene::FlatMaterial{}}};
@@ -234,7 +234,7 @@ bool agrees(const marcher::Program& prog) {
     return true;
 }
 
-std::vector<std::unique_ptr<marcher::Program>> g_programs;
+std::vector<std::unique_ptr<marcher::CompiledProgram>> g_programs;
 
 template <class P>
 void register_primitive() {

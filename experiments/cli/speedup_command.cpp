@@ -221,7 +221,7 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
     double ncu_seconds = 0.0; // spent so far, against --ncu-budget
     std::vector<std::string> gpu_failures;
     bool budget_spent = false;
-    std::unique_ptr<marcher::Program> prog; // one compile; each size is a render setting
+    std::unique_ptr<marcher::CompiledProgram> prog; // one compile; each size is a render setting
     try {
         prog = marcher::compile(base, preset.compile);
     } catch (const marcher::CompileError& e) {

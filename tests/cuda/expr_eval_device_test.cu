@@ -113,10 +113,9 @@ int main() {
     for (const char* text : texts) {
         const marcher::LoweredExpr lowered =
             marcher::lower_expression(scene::parse_expression(text));
-        marcher::ExprInstr pool[marcher::kMaxExprCode];
-        int used = 0;
-        const marcher::ExprCode code = marcher::append_expression(pool, used, lowered);
-        check(cudaMemcpyToSymbol(c_pool, pool, sizeof pool));
+        std::vector<marcher::ExprInstr> pool;
+        const marcher::ExprCode code = marcher::append_expression(pool, lowered);
+        check(cudaMemcpyToSymbol(c_pool, pool.data(), pool.size() * sizeof(marcher::ExprInstr)));
         eval_kernel<<<(n + 127) / 128, 128>>>(code, table, d_points, n, d_values, d_duals);
         check(cudaGetLastError());
         check(cudaMemcpy(values.data(), d_values, n * sizeof(float), cudaMemcpyDeviceToHost));
@@ -125,9 +124,9 @@ int main() {
         int bad = 0;
         float worst = 0.0f;
         for (int i = 0; i < n; ++i) {
-            const float host = marcher::expr_eval(pool, code, table, points[i]);
+            const float host = marcher::expr_eval(pool.data(), code, table, points[i]);
             const marcher::Dual hd =
-                marcher::expr_eval(pool, code, table, marcher::dual_variable(points[i]));
+                marcher::expr_eval(pool.data(), code, table, marcher::dual_variable(points[i]));
             const float dev = values[i];
             bool ok = same_bits(duals[i].v, dev);
             if (std::isnan(host) || std::isinf(host) || !libm) {

@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const scene::SceneError&) {
         return 0;
     }
-    std::unique_ptr<marcher::Program> prog;
+    std::unique_ptr<marcher::CompiledProgram> prog;
     try {
         prog = marcher::compile(s);
     } catch (const marcher::CompileError&) {

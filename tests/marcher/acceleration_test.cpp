@@ -236,12 +236,12 @@ TEST_CASE("bounding spheres skip work but not distance", "[bounds]") {
     // group; the surfaces are i = 0..39, the groups i = 4, 9, ... (bound k guards surface
     // 5k + 4), and the union so far is computed here in double from the scene description.
     // Within 1e-4 of the threshold (float rounding) either outcome is accepted.
-    std::vector<std::unique_ptr<marcher::Program>> sabotaged;
+    std::vector<std::unique_ptr<marcher::CompiledProgram>> sabotaged;
     std::vector<std::vector<SphereDesc>> before; // spheres of the surfaces before each group
     for (size_t k = 0; k < bounds.size(); ++k) {
         const int b = bounds[k];
         REQUIRE(with->code[b].skip == 5); // three leaves and two unions
-        auto bad = std::make_unique<marcher::Program>(*with);
+        auto bad = std::make_unique<marcher::CompiledProgram>(*with);
         for (int i = b + 1; i <= b + bad->code[b].skip; ++i)
             if (bad->code[i].op == marcher::Op::Sphere) bad->code[i].param.x = 1000.0f;
         sabotaged.push_back(std::move(bad));
@@ -299,7 +299,7 @@ TEST_CASE("a far group is skipped, a near one evaluated", "[bounds]") {
     for (const glm::dvec3& c : centres) // the ball holds the group...
         CHECK(glm::length(c - glm::dvec3(glm::vec3(in.param))) + 0.3 <= in.param.w + 1e-5);
     CHECK(in.param.w <= 1.2f); // ...and is not absurdly large
-    auto bad = std::make_unique<marcher::Program>(*prog);
+    auto bad = std::make_unique<marcher::CompiledProgram>(*prog);
     for (int k = b + 1; k <= b + in.skip; ++k) bad->code[k].param.x = 1000.0f; // sphere radii
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -473,8 +473,9 @@ DepthDiff compare(const Depths& a, const Depths& b) {
 }
 
 // The program with the Mandelbulb leaves' step factor replaced.
-std::unique_ptr<marcher::Program> with_step_factor(const marcher::Program& prog, float k) {
-    auto out = std::make_unique<marcher::Program>(prog);
+std::unique_ptr<marcher::CompiledProgram> with_step_factor(const marcher::CompiledProgram& prog,
+                                                           float k) {
+    auto out = std::make_unique<marcher::CompiledProgram>(prog);
     for (int i = 0; i < out->count; ++i)
         if (out->code[i].op == marcher::Op::Mandelbulb) out->code[i].inv_lipschitz = k;
     return out;

@@ -2,10 +2,12 @@
 // distances that follow from the geometry by hand.
 #include "marcher/compile.h"
 #include "marcher/eval.h"
+#include "scenes/loader.h"
 #include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -103,15 +105,42 @@ TEST_CASE("a scene with no surfaces evaluates as empty space", "[compile]") {
     CHECK(marcher::evaluate(*p, glm::vec3(0.0f)).d >= marcher::kFarAway);
 }
 
-TEST_CASE("scenes beyond the program's capacity are refused with the node's path", "[compile]") {
-    std::string many = "[";
-    for (int i = 0; i < marcher::kMaxInstructions; ++i)
-        many +=
-            std::string(i ? "," : "") + R"({"type": "sphere", "radius": 1, "material": "white"})";
-    many += "]";
-    REQUIRE_THROWS_WITH(test::compile_surfaces(many),
-                        Catch::Matchers::Contains("surfaces[") &&
-                            Catch::Matchers::Contains("program instructions"));
+TEST_CASE("a scene of thousands of surfaces compiles, materials and lights as many as given, "
+          "and only a stack too deep is refused, with the node's path",
+          "[compile]") {
+    // 3000 unit spheres on a line, 3 apart, each its own material; 40 lights. The SDF at a
+    // point is the distance to the nearest centre less 1, and the leaf hit is that sphere's.
+    const int n = 3000;
+    std::string surfaces = "[", materials = "{";
+    for (int i = 0; i < n; ++i) {
+        surfaces += std::string(i ? "," : "") +
+                    R"({"type": "sphere", "radius": 1, "material": "m)" + std::to_string(i) +
+                    R"(", "transform": {"translate": [)" + std::to_string(3 * i) + ", 0, 0]}}";
+        materials += std::string(i ? "," : "") + "\"m" + std::to_string(i) +
+                     R"(": {"type": "flat", "color": [1, 0, 0]})";
+    }
+    std::string lights = "[";
+    for (int i = 0; i < 40; ++i)
+        lights += std::string(i ? "," : "") + R"({"type": "directional", "direction": [0, 1, 0]})";
+    const std::string text = R"({"camera": {"lookfrom": [0, 0, 5], "lookat": [0, 0, 0], "vfov": 40},
+        "image": {"width": 4, "height": 4}, "lights": )" +
+                             lights + "], \"materials\": " + materials +
+                             "}, \"surfaces\": " + surfaces + "]}";
+    const scene::Scene desc = scene::parse_scene(text, "many.json");
+    const auto p = marcher::compile(desc);
+    CHECK(p->material_count == n);
+    CHECK(p->light_count == 40);
+    CHECK(p->options.bounds);
+    for (const float x : {0.0f, 1.4f, 4500.0f, 8996.9f, -2.0f}) {
+        const marcher::Sample e = marcher::evaluate(*p, glm::vec3(x, 0.5f, 0.0f));
+        const int nearest = std::clamp(int(std::lround(x / 3.0f)), 0, n - 1);
+        CAPTURE(x, e.d);
+        CHECK_THAT(double(e.d), Catch::Matchers::WithinAbs(
+                                    std::hypot(double(x) - 3.0 * nearest, 0.5) - 1.0, 1e-3));
+        CHECK(p->code[e.leaf].surface == nearest);
+        CHECK(desc.materials.at(size_t(p->code[e.leaf].material)).name ==
+              "m" + std::to_string(nearest));
+    }
 
     // Right-nested unions need one stack slot per level.
     std::string deep = R"({"type": "sphere", "radius": 1})";

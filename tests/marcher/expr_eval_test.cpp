@@ -5,6 +5,7 @@
 // syntax tree written here from the semantics in marcher/expr_code.h (with its own Perlin
 // noise, from noise.h's documented formula over the same permutation), its central
 // differences for gradients, closed forms of the examples, and the built-in primitives.
+#include "marcher/compiled_program.h"
 #include "marcher/eval_gradient.h"
 #include "marcher/expr_compile.h"
 #include "marcher/expr_eval.h"
@@ -470,15 +471,15 @@ TEST_CASE("the language's examples match their closed forms in double", "[expr]"
 namespace {
 
 // A program of one leaf at the origin, for evaluate_with_gradient.
-std::unique_ptr<marcher::Program> one_leaf(marcher::Op op, glm::vec4 param) {
-    auto prog = std::make_unique<marcher::Program>();
-    marcher::Instr& in = prog->code[0];
+std::unique_ptr<marcher::CompiledProgram> one_leaf(marcher::Op op, glm::vec4 param) {
+    auto prog = std::make_unique<marcher::CompiledProgram>();
+    marcher::Instr& in = prog->arrays().code.emplace_back();
     in.op = op;
     in.param = param;
     in.translate_only = true;
     in.material = 0;
     in.surface = 0;
-    prog->count = 1;
+    prog->bind();
     prog->stack_depth = 1;
     return prog;
 }
@@ -584,17 +585,14 @@ TEST_CASE("the lowering refuses code beyond its capacities, naming the column", 
     for (int k = 1; k < 40; ++k) constant = "1+(" + constant + ")";
     CHECK(compile("x+(" + constant + ")").code.code.size() == 3);
 
-    // The Program's pool is shared by all function surfaces.
-    marcher::ExprInstr pool[marcher::kMaxExprCode];
-    int used = 0;
+    // The Program's pool is shared by all function surfaces, each a view into it.
+    std::vector<marcher::ExprInstr> pool;
     const marcher::LoweredExpr big = compile(fits).code;
-    const marcher::ExprCode first = marcher::append_expression(pool, used, big);
-    CHECK((first.begin == 0 && first.count == 255 && used == 255));
+    const marcher::ExprCode first = marcher::append_expression(pool, big);
+    CHECK((first.begin == 0 && first.count == 255 && pool.size() == 255));
     const marcher::LoweredExpr one = compile("x").code;
-    const marcher::ExprCode second = marcher::append_expression(pool, used, one);
-    CHECK((second.begin == 255 && second.count == 1 && used == 256));
-    CHECK(marcher::expr_eval(pool, second, kTable, vec3(5, 6, 7)) == 5.0f);
-    CHECK_THROWS_WITH(marcher::append_expression(pool, used, one),
-                      Contains("more than 256 expression instructions"));
-    CHECK(used == 256);
+    const marcher::ExprCode second = marcher::append_expression(pool, one);
+    CHECK((second.begin == 255 && second.count == 1 && pool.size() == 256));
+    CHECK(marcher::expr_eval(pool.data(), second, kTable, vec3(5, 6, 7)) == 5.0f);
+    CHECK(marcher::expr_eval(pool.data(), first, kTable, vec3(1, 6, 7)) == 128.0f); // 128 x
 }

@@ -412,15 +412,16 @@ TEST_CASE("a reference's check takes its max distance for t_max", "[render]") {
 
 TEST_CASE("a scene past the marcher's capacities has no warnings, and a check that says why",
           "[render]") {
-    // 300 leaves and 299 unions: more than the Program's 512 instructions.
-    std::string children;
-    for (int i = 0; i < 300; ++i)
-        children += std::string(i ? ", " : "") + R"({"type": "sphere", "radius": 0.1})";
+    // Unions nested through their second operand 33 deep: an evaluation stack of 34 entries,
+    // past the marcher's 32 (program.h's one fixed capacity).
+    std::string deep = R"({"type": "sphere", "radius": 0.1})";
+    for (int i = 0; i < 33; ++i)
+        deep =
+            R"({"type": "union", "children": [{"type": "sphere", "radius": 0.1}, )" + deep + "]}";
     const scene::Scene s = parse(scene_with(
-        kAhead, R"([{"type": "union", "material": "white", "children": [)" + children + "]}]"));
+        kAhead, R"([{"type": "union", "material": "white", "children": [)" + deep + "]}]"));
     CHECK(render::scene_warnings(s, s.image).empty());
-    CHECK_THROWS_WITH(render::check_scene(s, s.image),
-                      Catch::Contains("more than 512 program instructions"));
+    CHECK_THROWS_WITH(render::check_scene(s, s.image), Catch::Contains("nested too deeply"));
 }
 
 TEST_CASE("reference_support is check's dry runs, for validate to ask", "[check]") {

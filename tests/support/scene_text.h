@@ -30,7 +30,7 @@ inline std::string scene_json(const std::string& surfaces, int width = 32, int h
            surfaces + "}";
 }
 
-inline std::unique_ptr<marcher::Program> compile_text(const std::string& text) {
+inline std::unique_ptr<marcher::CompiledProgram> compile_text(const std::string& text) {
     return marcher::compile(scene::parse_scene(text, "test.json"));
 }
 
@@ -40,7 +40,7 @@ inline scene::ImageSettings image_of(const std::string& text) {
     return scene::parse_scene(text, "test.json").image;
 }
 
-inline std::unique_ptr<marcher::Program>
+inline std::unique_ptr<marcher::CompiledProgram>
 compile_surfaces(const std::string& surfaces, int width = 32, int height = 32, int spp = 1) {
     return compile_text(scene_json(surfaces, width, height, spp));
 }
