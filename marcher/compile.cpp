@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -281,8 +282,10 @@ std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene) {
     return out;
 }
 
-std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene, const CompileOptions& options,
-                                         CompileReport* report) {
+namespace {
+
+std::unique_ptr<CompiledProgram>
+compile_scene(const scene::Scene& scene, const CompileOptions& options, CompileReport* report) {
     CompileReport local;
     std::vector<FunctionReport>& functions = (report ? *report : local).functions;
     functions = function_lipschitz(scene);
@@ -319,6 +322,19 @@ std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene, const Compil
         prog->options.bounds = true;
     }
     return prog;
+}
+
+} // namespace
+
+std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene, const CompileOptions& options,
+                                         CompileReport* report) {
+    try {
+        return compile_scene(scene, options, report);
+    } catch (const std::bad_alloc&) {
+        throw CompileError(scene.source + ": surfaces: the compiled program of " +
+                           std::to_string(scene.surfaces.size()) +
+                           " surfaces does not fit in this machine's memory");
+    }
 }
 
 } // namespace marcher

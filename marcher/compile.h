@@ -12,7 +12,7 @@
 
 namespace marcher {
 
-// A valid scene that exceeds the Program's capacities; the message names the node.
+// A valid scene the marcher cannot compile; the message names the node (or the file).
 class CompileError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
@@ -38,7 +38,10 @@ std::vector<FunctionReport> function_lipschitz(const scene::Scene& scene);
 
 // The scene's image settings (size, spp, seed) are not compiled in: each render is given its
 // own (frame.h), the scene file's or others. A function surface with "lipschitz": "auto"
-// whose bound cannot be certified is a CompileError naming the node and the reason.
+// whose bound cannot be certified is a CompileError naming the node and the reason; so is a
+// CSG tree nested past the evaluation stack (kMaxStack), an expression past its code limit,
+// and a program that does not fit in memory (its arrays grow with the scene: nothing else
+// limits its size). The CUDA backend checks the device's memory before it copies them.
 std::unique_ptr<CompiledProgram> compile(const scene::Scene& scene,
                                          const CompileOptions& options = {},
                                          CompileReport* report = nullptr);
