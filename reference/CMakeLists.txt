@@ -28,6 +28,7 @@ add_library(marchlab_reference STATIC
   embree/render_embree.cpp
   povray/sdl_format.cpp
   povray/material_writer.cpp
+  povray/expression_writer.cpp
   povray/csg_writer.cpp
   povray/isosurface_writer.cpp
   povray/sdl_writer.cpp
