@@ -85,9 +85,6 @@ private:
             return "intersection { " + face({0, -1, 0}, 0.0) + face({H, b, 0}, o) +
                    face({-H, b, 0}, o) + face({0, b, H}, o) + face({0, b, -H}, o);
         }
-        if (std::holds_alternative<scene::FunctionSurface>(sh))
-            throw Unsupported(n.path + ": POV-Ray output of function surfaces is not yet written "
-                                       "(it will be an SDL isosurface of the same expression)");
         throw Unsupported(n.path + ": " + scene::shape_type_name(sh) +
                           " has no analytic POV-Ray form");
     }

@@ -8,7 +8,8 @@
 // the scene format; a one-operand node is that operand, as `object`); transforms as `scale s
 // rotate <x, y, z> translate t`, whose matrices are the scene's (POV-Ray rotates about x, then
 // y, then z, as the scene does; sdl_writer.h on handedness). Smooth blends are written as hard
-// ones: the caller sends only subtrees without k > 0 blends or perturbed spheres here.
+// ones: the caller sends only subtrees without k > 0 blends, perturbed spheres or function
+// surfaces here (needs_function, isosurface_writer.h: those become isosurfaces).
 #pragma once
 
 #include "scenes/scene_desc.h"
@@ -19,7 +20,8 @@
 namespace reference::povray {
 
 // Writes s.surfaces[i]. Throws Unsupported, naming the node, for a leaf with no exact object
-// (Perlin sphere, Mandelbulb, function surface) or a material with no texture.
+// (perturbed or Perlin sphere, Mandelbulb, function surface: "<path>: function has no analytic
+// POV-Ray form") or a material with no texture.
 void write_exact_surface(const scene::Scene& s, size_t i, std::ostream& out);
 
 } // namespace reference::povray

@@ -1,6 +1,7 @@
 #include "reference/povray/isosurface_writer.h"
 
 #include "reference/common/similarity.h"
+#include "reference/povray/expression_writer.h"
 #include "reference/povray/material_writer.h"
 #include "reference/povray/sdl_format.h"
 #include "reference/povray/unsupported.h"
@@ -91,7 +92,10 @@ Aabb bounds(const scene::Node& n, double c) {
                 const double edge = (double(p->offset) + cl) * double(p->normal[i]);
                 (p->normal[i] > 0 ? b.hi[i] : b.lo[i]) = edge;
             }
-    } // Perlin sphere, Mandelbulb, function: refused before their bounds are wanted.
+    } else if (const auto* p = std::get_if<scene::FunctionSurface>(&n.shape)) {
+        // Outside the ball the value is >= |p| - R (function_leaf), so {f <= c} lies within R + c.
+        b = Aabb::cube({0, 0, 0}, double(p->bound_radius) + cl);
+    } // Perlin sphere, Mandelbulb: refused before their bounds are wanted.
     return b.mapped(n.transform);
 }
 
@@ -159,7 +163,7 @@ std::string call(const std::string& f, const scene::Transform& t) {
 class FunctionWriter {
 public:
     FunctionWriter(const scene::Scene& s, std::ostream& out, size_t surface)
-        : s_(s), out_(out), prefix_("ML_F" + std::to_string(surface) + "_") {}
+        : s_(s), out_(out), surface_(std::to_string(surface)), prefix_("ML_F" + surface_ + "_") {}
 
     std::string surface(const scene::Node& n) { return call(node(n, -1), n.transform); }
 
@@ -176,7 +180,8 @@ private:
                 c.push_back(call(node(child, material), child.transform));
             body = fold(*csg, c);
         } else {
-            body = leaf(n);
+            const auto* f = std::get_if<scene::FunctionSurface>(&n.shape);
+            body = f ? function_leaf(n, *f) : leaf(n);
             use_material(n, material);
         }
         const std::string name = prefix_ + std::to_string(count_++);
@@ -204,6 +209,35 @@ private:
                       ? "ML_SMax(" + acc + ", " + c[i] + ", " + k + ")"
                       : "ML_SMax(" + acc + ", -" + c[i] + ", " + k + ")";
         return acc;
+    }
+
+    // A function surface as the marcher evaluates it (marcher/eval.h, Op::Function), with
+    // R = bound_radius, len = |p| and far = len - R: far beyond 0.1 R; max(far, f(q) / L), q =
+    // R p / len the ball's nearest point, for 0 < far <= 0.1 R; f(p) / L inside the ball.
+    // Declares the expression as ML_E<surface>_<k> and the three regimes as ML_B<surface>_<k>(x,
+    // y, z, len), whose selects are evaluated lazily (f is not evaluated far from the ball, nor
+    // R / len at len = 0), and returns the leaf's body, ML_B<surface>_<k>(x, y, z, |p|).
+    std::string function_leaf(const scene::Node& n, const scene::FunctionSurface& f) {
+        if (!f.lipschitz)
+            throw Unsupported(n.path +
+                              ": \"lipschitz\": \"auto\" must be resolved to the certified "
+                              "bound before export (the POV-Ray isosurface is f / L and "
+                              "needs the number L)");
+        const std::string k = surface_ + "_" + std::to_string(count_); // the leaf's ML_F's
+        const std::string e = "ML_E" + k, b = "ML_B" + k;
+        std::string sdf = f.sdf; // as a line comment
+        std::replace_if(
+            sdf.begin(), sdf.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+        out_ << "#declare " << e << " = function(x, y, z) { "
+             << expression_body(f.expression, n.path) << " } // " << n.path << ": " << sdf << "\n";
+        const std::string r = num(double(f.bound_radius)), far = "(len - " + r + ")";
+        const std::string inv_l = " / " + num(double(*f.lipschitz));
+        const std::string q = " * (" + r + " / len)";
+        out_ << "#declare " << b << " = function(x, y, z, len) { select("
+             << num(double(0.1f * f.bound_radius)) << " - " << far << ", " << far << ", select("
+             << r << " - len, max(" << far << ", " << e << "(x" << q << ", y" << q << ", z" << q
+             << ")" << inv_l << "), " << e << "(x, y, z)" << inv_l << ")) }\n";
+        return b + "(x, y, z, ML_Len3(x, y, z))";
     }
 
     void use_material(const scene::Node& n, int material) {
@@ -258,16 +292,14 @@ private:
                    num(p->amplitude) + " * " + sine("x") + " * " + sine("y") + " * " + sine("z") +
                    ") / " + num(lipschitz) + ")";
         }
-        if (std::holds_alternative<scene::FunctionSurface>(sh))
-            throw Unsupported(n.path + ": POV-Ray output of function surfaces is not yet written "
-                                       "(it will be an SDL isosurface of the same expression)");
         throw Unsupported(n.path + ": " + scene::shape_type_name(sh) +
-                          " has no POV-Ray isosurface function (only exact objects, smooth CSG "
-                          "and the perturbed sphere are written)");
+                          " has no POV-Ray isosurface function (only exact objects, smooth CSG, "
+                          "the perturbed sphere and function surfaces are written)");
     }
 
     const scene::Scene& s_;
     std::ostream& out_;
+    std::string surface_; // the surface's index, as written in the names
     std::string prefix_;
     int count_ = 0;
     int material_ = -1;
@@ -277,7 +309,9 @@ private:
 } // namespace
 
 bool needs_function(const scene::Node& n) {
-    if (std::holds_alternative<scene::PerturbedSphere>(n.shape)) return true;
+    if (std::holds_alternative<scene::PerturbedSphere>(n.shape) ||
+        std::holds_alternative<scene::FunctionSurface>(n.shape))
+        return true;
     const auto* csg = std::get_if<scene::Csg>(&n.shape);
     if (!csg) return false;
     if (csg->smooth && csg->k > 0.0f) return true;
@@ -306,7 +340,7 @@ IsosurfaceWriter::Limits IsosurfaceWriter::limits_of(const scene::Scene& s) {
 }
 
 void IsosurfaceWriter::surface(size_t i) {
-    if (!limits_) out_ << kHelpers, limits_ = limits_of(s_);
+    if (!limits_) out_ << kHelpers << expression_helpers(), limits_ = limits_of(s_);
     const Limits& l = *limits_;
     const scene::Node& n = s_.surfaces[i];
     FunctionWriter f(s_, out_, i);

@@ -17,6 +17,14 @@
 //     README.md): d / L with L = 1 + |A f| near the shell, |p| - (r + |A|) beyond 2|A| of
 //     it, clamped in between (marcher/sdf_procedural.h's displaced_bound); the zero set is
 //     d's, and inside a smooth blend the values are the marcher's;
+//   - a function surface (scenes/scene_desc.h FunctionSurface) as the value the marcher gives
+//     it (marcher/eval.h, Op::Function), with R its bound radius and L its Lipschitz bound:
+//     the expression declared once as `ML_E<surface>_<k> = function(x, y, z)` (expression_
+//     writer.h; k is the leaf's ML_F index), and `ML_B<surface>_<k>(x, y, z, len)`, len = |p|,
+//     far = len - R: far where far > 0.1 R, max(far, f(q) / L) with q = R p / len the ball's
+//     nearest point where 0 < far <= 0.1 R, f(p) / L inside the ball. "lipschitz": "auto" is
+//     refused: the caller resolves it to the certified bound before export (render/backend.cpp,
+//     with the marcher's certifier), since this writer needs the number;
 //   - n-ary nodes as left folds, as the marcher's program evaluates them: min / max(a, -b, ..)
 //     for hard CSG, ML_SMin(a, b, k) = min(a, b) - max(k - |a - b|, 0)^2 / (4k) for smooth
 //     union, ML_SMax(a, b, k) = -smin(-a, -b) for smooth intersection, and ML_SMax(a, -b, k)
@@ -25,15 +33,25 @@
 // `threshold 0`. `max_gradient 1`, a true bound: every leaf function is 1-Lipschitz (exact
 // SDFs; the perturbed sphere's d / L, since |grad of the sine product| <= f), and min, max,
 // the smooth min (its gradient a convex combination of its operands') and similarities keep
-// that. (Raw d would need 1 + |A f|; 1 + sqrt(3) |A f| is looser still.) POV-Ray halves the ray
-// interval until it is shorter than `accuracy`, 1e-7 of the scene's extent (the diagonal of
-// the bounded surfaces' box), which keeps depths to about 1e-7 of it. `contained_by` is a box
-// of {f <= 0}, derived from the tree (leaves exact, a smooth union grows its operands by k/4
-// since smin >= min - k/4, a smooth intersection or difference stays inside the hard one),
-// grown by 1e-3 of the extent. Unbounded solids (planes, infinite cylinders) are clipped by a
-// cube around the camera of half side max(1000, 10 x the farthest bounded corner): every hit
-// within 1000 of the camera (ten times the precise preset's t_max) is kept. An isosurface has
-// one texture, so a subtree whose leaves carry two materials is refused, naming the leaf.
+// that. (Raw d would need 1 + |A f|; 1 + sqrt(3) |A f| is looser still.) A function surface's
+// value is 1-Lipschitz inside its ball and in the shell out to 1.1 R when L bounds |grad f| in
+// the ball (p -> q contracts), and steps down to |p| - R at 1.1 R where f(q) / L > 0.1 R;
+// everywhere its magnitude is at most the distance to the surface, which is all POV-Ray's test
+// (no root in [t1, t2] where f(t1) + f(t2) > max_gradient (t2 - t1)) relies on. Inside a smooth
+// blend, though, that step (the marcher's) can take the blend's value across zero: a spurious
+// surface on the sphere |p| = 1.1 R, near which the blend's value bounds no distance, so that
+// POV-Ray may step over it and over the blend's surface beside it where the marcher hits them.
+// A ball whose surface lies within 0.1 R of its boundary has no step.
+//
+// POV-Ray halves the ray interval until it is shorter than `accuracy`, 1e-7 of the scene's
+// extent (the diagonal of the bounded surfaces' box), which keeps depths to about 1e-7 of it.
+// `contained_by` is a box of {f <= 0}, derived from the tree (leaves exact, a function surface the
+// cube around its ball, a smooth union grows its operands by k/4 since smin >= min - k/4, a smooth
+// intersection or difference stays inside the hard one), grown by 1e-3 of the extent. Unbounded
+// solids (planes, infinite cylinders) are clipped by a cube around the camera of half side
+// max(1000, 10 x the farthest bounded corner): every hit within 1000 of the camera (ten times the
+// precise preset's t_max) is kept. An isosurface has one texture, so a subtree whose leaves carry
+// two materials is refused, naming the leaf.
 #pragma once
 
 #include "scenes/scene_desc.h"
@@ -46,7 +64,8 @@
 
 namespace reference::povray {
 
-// True where the subtree holds a smooth blend with k > 0 or a perturbed sphere: no exact form.
+// True where the subtree holds a smooth blend with k > 0, a perturbed sphere or a function
+// surface: no exact form.
 bool needs_function(const scene::Node& n);
 
 // Writes a scene's isosurfaces into one stream; the helper functions, and the accuracy and
@@ -56,8 +75,8 @@ public:
     IsosurfaceWriter(const scene::Scene& s, std::ostream& out) : s_(s), out_(out) {}
 
     // Writes s.surfaces[i]. Throws Unsupported, naming the node, for a leaf with no function
-    // (Perlin sphere, Mandelbulb, function surface), two materials in one surface, or a material
-    // with no texture.
+    // (Perlin sphere, Mandelbulb), a function surface whose sdf calls noise (naming its column)
+    // or whose lipschitz is "auto", two materials in one surface, or a material with no texture.
     void surface(size_t i);
 
 private:

@@ -19,13 +19,15 @@
 //
 // Geometry: each top-level surface is one declared object, `ML_Surface<i>`. Exact objects
 // (csg_writer.h) by default (SdlOptions::Geometry::Analytic); a surface whose subtree holds a
-// smooth blend with k > 0 or a perturbed sphere has no exact form and becomes one `isosurface`
-// of the scene's SDF written as SDL functions (isosurface_writer.h). Geometry::Isosurface writes
-// every top-level surface so, to check the function translation against the exact objects.
+// smooth blend with k > 0, a perturbed sphere or a function surface has no exact form and becomes
+// one `isosurface` of the scene's SDF written as SDL functions (isosurface_writer.h; a function
+// surface's expression by expression_writer.h). Geometry::Isosurface writes every top-level
+// surface so, to check the function translation against the exact objects.
 //
-// Refused (Unsupported, naming the node path): function surfaces (not yet written), the
-// Perlin sphere and the Mandelbulb (neither an exact object nor an isosurface function here)
-// and cloud materials.
+// Refused (Unsupported, naming the node path): the Perlin sphere and the Mandelbulb (neither an
+// exact object nor an isosurface function here), function surfaces that call noise (the
+// scene's Perlin noise; the message gives its column) or whose lipschitz is still "auto" (the
+// caller resolves it to the certified bound first), and cloud materials.
 //
 // Shading. Materials are declared textures (material_writer.h). Lights are parallel lights of
 // colour `color intensity`. The scene has no shadows: every object is `no_shadow` (not the
@@ -54,8 +56,8 @@ namespace reference::povray {
 
 struct SdlOptions {
     // Analytic: exact objects, and an isosurface for each top-level surface that has no exact
-    // form (smooth blends, perturbed spheres). Isosurface: every top-level surface as an
-    // isosurface, which checks the function translation against the exact objects.
+    // form (smooth blends, perturbed spheres, function surfaces). Isosurface: every top-level
+    // surface as an isosurface, which checks the function translation against the exact objects.
     enum class Geometry { Analytic, Isosurface };
 
     // File the trace() loop writes, relative to POV-Ray's working directory (which its I/O

@@ -263,12 +263,12 @@ TEST_CASE("sdl isosurface: refusals name the node", "[povray][sdl][isosurface]")
     refused(R"([{"type": "perlin_sphere", "radius": 1, "material": "white"}])",
             Geometry::Isosurface,
             "surfaces[0]: perlin_sphere has no POV-Ray isosurface function (only exact objects, "
-            "smooth CSG and the perturbed sphere are written)");
+            "smooth CSG, the perturbed sphere and function surfaces are written)");
     refused(R"([{"type": "smooth_union", "k": 0.2, "material": "white", "children": [
                   {"type": "sphere", "radius": 1}, {"type": "mandelbulb"}]}])",
             Geometry::Analytic,
             "surfaces[0].children[1]: mandelbulb has no POV-Ray isosurface function (only exact "
-            "objects, smooth CSG and the perturbed sphere are written)");
+            "objects, smooth CSG, the perturbed sphere and function surfaces are written)");
     refused(R"([{"type": "smooth_union", "k": 0.2, "material": "white", "children": [
                   {"type": "sphere", "radius": 1}, {"type": "sphere", "radius": 1,
                    "material": "grey"}]}])",
