@@ -153,6 +153,7 @@ marchlab_test(reference_tests reference EXTERNAL
   reference/run_program_test.cpp
   reference/sdl_writer_test.cpp
   reference/povray_isosurface_test.cpp
+  reference/povray_function_test.cpp
   reference/render_povray_test.cpp
   reference/scene_export_test.cpp
   reference/render_blender_test.cpp)
