@@ -62,10 +62,14 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
         // segment to the nearest surface point: inside the ball (convex, and it holds S).
         // Outside it, with q = R p / |p| the nearest point of the ball: projecting onto a convex
         // set is 1-Lipschitz and fixes S, so dist(p, S) >= dist(q, S) >= f(q) / L, and S is at
-        // least |p| - R away. The larger of the two is the bound there; f(q) is what keeps a
-        // ray from stopping on the ball itself (|p| - R -> 0 there), so beyond 0.1 R, where
-        // that cannot happen, |p| - R alone serves and f is not evaluated. Either way the value
-        // is >= |p| - R, which keeps Op::Bound's and the ray regions' contract (bounds.h).
+        // least |p| - R away. f(q) is what keeps a ray from stopping on the ball itself
+        // (|p| - R -> 0 there); beyond 0.1 R, where that cannot happen, |p| - R alone serves and
+        // f is not evaluated. In the shell between, f(q) / L fades out linearly, to 0 at 0.1 R:
+        // max(far, f(q) / L (1 - far / 0.1 R)) stays below the larger bound (f(q) >= 0 for a
+        // ball that holds S) and is continuous, f(p) / L at the ball and far at 0.1 R, so a
+        // smooth blend with another surface meets no step there that could make a false
+        // surface. Either way the value is >= |p| - R, which keeps Op::Bound's and the ray
+        // regions' contract (bounds.h).
         const S len = math::length(p);
         const float r = a.x;
         const S far = len - r;
@@ -73,7 +77,7 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
             d = far;
         else if (far > 0.0f)
             d = math::max(far, expr_eval(prog.expr, function_code(in), prog.noise, p * (r / len)) *
-                                   in.inv_lipschitz);
+                                   in.inv_lipschitz * (1.0f - far * (10.0f / r)));
         else
             d = expr_eval(prog.expr, function_code(in), prog.noise, p) * in.inv_lipschitz;
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)

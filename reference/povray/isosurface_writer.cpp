@@ -212,8 +212,9 @@ private:
     }
 
     // A function surface as the marcher evaluates it (marcher/eval.h, Op::Function), with
-    // R = bound_radius, len = |p| and far = len - R: far beyond 0.1 R; max(far, f(q) / L), q =
-    // R p / len the ball's nearest point, for 0 < far <= 0.1 R; f(p) / L inside the ball.
+    // R = bound_radius, len = |p| and far = len - R: far beyond 0.1 R; max(far, f(q) / L
+    // (1 - far / 0.1 R)), q = R p / len the ball's nearest point, for 0 < far <= 0.1 R (f(q)
+    // faded out across the shell, so the value is continuous); f(p) / L inside the ball.
     // Declares the expression as ML_E<surface>_<k> and the three regimes as ML_B<surface>_<k>(x,
     // y, z, len), whose selects are evaluated lazily (f is not evaluated far from the ball, nor
     // R / len at len = 0), and returns the leaf's body, ML_B<surface>_<k>(x, y, z, |p|).
@@ -236,7 +237,8 @@ private:
         out_ << "#declare " << b << " = function(x, y, z, len) { select("
              << num(double(0.1f * f.bound_radius)) << " - " << far << ", " << far << ", select("
              << r << " - len, max(" << far << ", " << e << "(x" << q << ", y" << q << ", z" << q
-             << ")" << inv_l << "), " << e << "(x, y, z)" << inv_l << ")) }\n";
+             << ")" << inv_l << " * (1 - " << far << " * " << num(double(10.0f / f.bound_radius))
+             << ")), " << e << "(x, y, z)" << inv_l << ")) }\n";
         return b + "(x, y, z, ML_Len3(x, y, z))";
     }
 

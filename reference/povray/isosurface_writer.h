@@ -21,8 +21,9 @@
 //     it (marcher/eval.h, Op::Function), with R its bound radius and L its Lipschitz bound:
 //     the expression declared once as `ML_E<surface>_<k> = function(x, y, z)` (expression_
 //     writer.h; k is the leaf's ML_F index), and `ML_B<surface>_<k>(x, y, z, len)`, len = |p|,
-//     far = len - R: far where far > 0.1 R, max(far, f(q) / L) with q = R p / len the ball's
-//     nearest point where 0 < far <= 0.1 R, f(p) / L inside the ball. "lipschitz": "auto" is
+//     far = len - R: far where far > 0.1 R, max(far, f(q) / L (1 - far / 0.1 R)) with q =
+//     R p / len the ball's nearest point where 0 < far <= 0.1 R (continuous across the shell),
+//     f(p) / L inside the ball. "lipschitz": "auto" is
 //     refused: the caller resolves it to the certified bound before export (render/backend.cpp,
 //     with the marcher's certifier), since this writer needs the number;
 //   - n-ary nodes as left folds, as the marcher's program evaluates them: min / max(a, -b, ..)
@@ -34,14 +35,10 @@
 // SDFs; the perturbed sphere's d / L, since |grad of the sine product| <= f), and min, max,
 // the smooth min (its gradient a convex combination of its operands') and similarities keep
 // that. (Raw d would need 1 + |A f|; 1 + sqrt(3) |A f| is looser still.) A function surface's
-// value is 1-Lipschitz inside its ball and in the shell out to 1.1 R when L bounds |grad f| in
-// the ball (p -> q contracts), and steps down to |p| - R at 1.1 R where f(q) / L > 0.1 R;
-// everywhere its magnitude is at most the distance to the surface, which is all POV-Ray's test
-// (no root in [t1, t2] where f(t1) + f(t2) > max_gradient (t2 - t1)) relies on. Inside a smooth
-// blend, though, that step (the marcher's) can take the blend's value across zero: a spurious
-// surface on the sphere |p| = 1.1 R, near which the blend's value bounds no distance, so that
-// POV-Ray may step over it and over the blend's surface beside it where the marcher hits them.
-// A ball whose surface lies within 0.1 R of its boundary has no step.
+// value is 1-Lipschitz inside its ball when L bounds |grad f| there; in the shell, where f(q) / L
+// fades out, it may be steeper, but everywhere its magnitude is at most the distance to the
+// surface, which is all POV-Ray's test (no root in [t1, t2] where |f(t1)| + |f(t2)| >
+// max_gradient (t2 - t1)) relies on.
 //
 // POV-Ray halves the ray interval until it is shorter than `accuracy`, 1e-7 of the scene's
 // extent (the diagonal of the bounded surfaces' box), which keeps depths to about 1e-7 of it.

@@ -188,12 +188,12 @@ TEST_CASE("sdl function surface: the expression declared once, the leaf as the m
     CHECK_THAT(s, Contains("#declare ML_E0_0 = function(x, y, z) { (ML_XLength2((ML_XLength2(x, "
                            "z) - 0.5), y) - 0.25) } // surfaces[0]: length(length(x, z) - 0.5, "
                            "y) - 0.25\n"));
-    // far = len - R beyond 0.1 R (0.1f * 1.25f rounds to 0.125), max(far, f(R p / len) / L) in
-    // the shell, f(p) / L inside.
+    // far = len - R beyond 0.1 R (0.1f * 1.25f rounds to 0.125), max(far, f(R p / len) / L
+    // (1 - far 10 / R)) in the shell (10 / 1.25f is 8), f(p) / L inside.
     CHECK_THAT(s, Contains("#declare ML_B0_0 = function(x, y, z, len) { select(0.125 - (len - "
                            "1.25), (len - 1.25), select(1.25 - len, max((len - 1.25), ML_E0_0(x "
-                           "* (1.25 / len), y * (1.25 / len), z * (1.25 / len)) / 2), ML_E0_0(x, "
-                           "y, z) / 2)) }\n"));
+                           "* (1.25 / len), y * (1.25 / len), z * (1.25 / len)) / 2 * (1 - (len "
+                           "- 1.25) * 8)), ML_E0_0(x, y, z) / 2)) }\n"));
     CHECK_THAT(s, Contains("#declare ML_F0_0 = function(x, y, z) { ML_B0_0(x, y, z, ML_Len3(x, y, "
                            "z)) } // surfaces[0]\n"));
     CHECK_THAT(s, Contains("function { ML_F0_0(x - 1, y, z) }"));
@@ -358,11 +358,13 @@ TEST_CASE("povray function surfaces agree with the marcher where no exact form e
           "[povray][isosurface][function][external]") {
     if (!have_povray()) return;
     // The torus and the displaced sphere of tests/data/function_scene.json (declared bounds),
-    // and a smooth union of a box with a sphere function (r 0.4, R 0.44) whose blend runs
-    // through the ball's shell: there the value is max(|p| - R, f(q) / L) = max(|p| - R, 0.04),
-    // and the blends agree only if the values do (with |p| - R alone there, p99 |dZ| is 1e-2 of
-    // the extent). f(q) / L stays below 0.1 R, so the value has no step at 1.1 R (a step would
-    // put a spurious surface into the blend: isosurface_writer.h).
+    // and two smooth unions of a box with a sphere function whose blend runs through the
+    // ball's shell, where the value is max(|p| - R, f(q) / L (1 - (|p| - R) / 0.1 R)): the
+    // blends agree only if the values do (with |p| - R alone there, p99 |dZ| is 1e-2 of the
+    // extent). In the first (r 0.4, R 0.44) f(q) / L = 0.04 is below 0.1 R; in the second (r
+    // 0.25, R 0.5) it is 0.25, five times 0.1 R, where a value that stepped down to |p| - R at
+    // 1.1 R (as the marcher's did before the fade) put a spurious surface into the blend, which
+    // POV-Ray's interval test stepped over and the marcher hit.
     const scene::Scene s = scene_of(
         function(
             "length(length(x, z) - 0.6, y) - 0.25", "1", 0.9,
@@ -375,6 +377,12 @@ TEST_CASE("povray function surfaces agree with the marcher where no exact form e
                   {"type": "box", "half_extents": [0.3, 0.3, 0.3], "transform": {"translate": [0.26, 0, 0]}}, )" +
             function("length(x, y, z) - 0.4", "1", 0.44,
                      R"("transform": {"translate": [-0.5, 0, 0]})") +
+            "]}" +
+            R"(, {"type": "smooth_union", "k": 0.4, "material": "white",
+                  "transform": {"translate": [1.1, -0.8, 0]}, "children": [
+                  {"type": "box", "half_extents": [0.2, 0.2, 0.2], "transform": {"translate": [0.3, 0, 0]}}, )" +
+            function("length(x, y, z) - 0.25", "1", 0.5,
+                     R"("transform": {"translate": [-0.2, 0, 0]})") +
             "]}",
         64, 48);
     const image::AovImage pov = render_pov(s), mar = render_marcher(s);
