@@ -63,6 +63,11 @@ bash experiments/validate/mandelbulb_step_factor.sh build
   --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
 ./build/marchlab validate scenes/smooth.json tests/data/perturbed.json --width 256 --height 256 \
   --preset precise --references povray --out results/validation/isosurface --floors
+# Function surfaces (scenes written as expressions) against POV-Ray's isosurfaces of the same
+# expressions, at the scene's own size.
+./build/marchlab validate scenes/functions.json --preset precise --references povray \
+  --out results/validation/functions --max-mask-percent 0.005 --max-id-percent 0.005 \
+  --max-dz-p99 1e-6 --max-dz-ulps-p99 3 --max-normal-p99 0.01
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md

@@ -251,6 +251,18 @@ add_test(NAME validate_far_ground_no_t_max
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_far_ground_no_t_max PROPERTIES LABELS "experiments;external")
 
+# Function surfaces against POV-Ray's isosurfaces of the same expressions (scenes/functions.json,
+# its four certified examples and a declared bound), at a quarter of its size: the main job's
+# run (results/validation/functions/) holds the same limits at full size.
+add_test(NAME validate_functions_povray
+         COMMAND marchlab validate scenes/functions.json --width 440 --height 170
+                 --preset precise --references povray
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/validation-functions
+                 --max-mask-percent 0.05 --max-id-percent 0.05 --max-dz-p99 1e-6
+                 --max-dz-ulps-p99 3 --max-normal-p99 0.01
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate_functions_povray PROPERTIES LABELS "experiments;external")
+
 # Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
 # depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
 # >= 99.5 % for every pair). Small images: Blender's start-up and Booleans dominate. A t_max of
