@@ -9,6 +9,7 @@
 #include "marcher/sdf.h"
 #include "marcher/sdf_procedural.h"
 #include "reference/embree/solid.h"
+#include "scenes/expression_parser.h"
 #include "scenes/loader.h"
 
 #include <algorithm>
@@ -343,6 +344,42 @@ Case mandelbulb_case(const Options& o) {
     cs.truth = [zs](dvec3 p) { return (*zs)(p); };
     cs.shell_distance = [raw](dvec3 p) { return double(raw(vec3(p))); };
     return cs;
+}
+
+scene::Scene readme_function_scene() {
+    struct Example {
+        const char* name;
+        const char* sdf;
+        float radius;
+    };
+    const Example examples[] = {
+        {"torus", "length(length(x, z) - 1, y) - 0.25", 1.3f},
+        {"rounded box",
+         "length(max(abs(x) - 0.4, 0), max(abs(y) - 0.3, 0), max(abs(z) - 0.2, 0)) + "
+         "min(max(abs(x) - 0.4, max(abs(y) - 0.3, abs(z) - 0.2)), 0) - 0.1",
+         0.8f},
+        {"gyroid shell",
+         "max(abs(sin(6*x)*cos(6*y) + sin(6*y)*cos(6*z) + sin(6*z)*cos(6*x))/12 - 0.02, "
+         "length(x, y, z) - 1)",
+         1.1f},
+        {"capsule", "length(x, y - clamp(y, -0.5, 0.5), z) - 0.3", 0.9f},
+    };
+    scene::Scene s;
+    s.source = "scenes/README.md";
+    s.materials = {scene::Material{"m", scene::FlatMaterial{}}};
+    for (const Example& e : examples) {
+        scene::Node n;
+        n.shape =
+            scene::FunctionSurface{e.sdf, scene::parse_expression(e.sdf), std::nullopt, e.radius};
+        n.material = 0;
+        n.path = e.name;
+        s.surfaces.push_back(n);
+    }
+    return s;
+}
+
+std::vector<FunctionCase> readme_function_cases() {
+    return function_cases(readme_function_scene());
 }
 
 std::vector<Case> paper_cases(const Options& o) {

@@ -1,10 +1,12 @@
 // The cases run_all checks: every primitive of marcher/sdf.h, every operator of marcher/csg.h
 // on one box and one sphere, the procedural leaves of marcher/sdf_procedural.h as compiled
 // (perturbed sphere, Perlin sphere, Mandelbulb), and the paper's prism formula, each with the
-// truth that fits it (sdfcheck.h lists which).
+// truth that fits it (sdfcheck.h lists which); and the expression language's examples as
+// function surfaces (function_check.h).
 #pragma once
 
 #include "experiments/sdfcheck/csg_distance.h"
+#include "experiments/sdfcheck/function_check.h"
 #include "experiments/sdfcheck/sdfcheck.h"
 
 #include <vector>
@@ -42,5 +44,15 @@ Case mandelbulb_case(const Options& o);
 // The paper's triangular-prism formula (2.2.3) with its centre at and off the origin, and
 // Inigo Quilez's bound it came from; documented Claim::None (reported, never failing).
 std::vector<Case> paper_cases(const Options& o);
+
+// The examples of scenes/README.md's expression language that are distances (torus, rounded
+// box, gyroid shell, capsule; the displaced sphere is tests/data/function_scene.json's), their
+// text verbatim, with "lipschitz": "auto" over balls that hold them with a margin (radii 1.3,
+// 0.8, 1.1, 0.9, as tests/marcher/expr_lipschitz_test.cpp certifies them), each compiled, so
+// certified (about 2 s, most of it the rounded box's whole box budget). Named
+// "scenes/README.md: torus" and so on. The scene alone (uncompiled, cheap) is
+// readme_function_scene().
+scene::Scene readme_function_scene();
+std::vector<FunctionCase> readme_function_cases();
 
 } // namespace sdfcheck

@@ -4,6 +4,12 @@
 // (outside) lets a step jump through the surface; inside, |SDF| above the distance to the
 // surface does the same when marching out.
 //
+// Function surfaces (scenes/README.md, "function") are checked as well, by function_check.h:
+// their Lipschitz bounds against sampled gradients, their balls against the surface, their
+// values against the true distance. `marchlab sdfcheck` runs this catalogue and the
+// expression language's examples as function surfaces (catalogue.h); `marchlab sdfcheck
+// --scene FILE` runs the function surfaces of those scene files instead, and nothing else.
+//
 // Truths, all in double at the very float point the SDF is evaluated at (independent of the
 // formulas under test):
 // - polyhedra (box, triangular prism, pyramid, a lone triangle): Embree's closest-point query
@@ -30,10 +36,22 @@
 // coordinates of order 1 rounds by ~1e-7 absolute, which near the surface would otherwise read
 // as a large relative error although no marcher threshold (eps ~ 1e-4..1e-3) can see it.
 //
-// The pieces, one file each: sampling.h (the shell points), mesh_distance.h (Embree's point
-// queries, with reference/common/closest_point_on_triangle.h), csg_distance.h (exact hard CSG),
-// zero_set_distance.h (the numeric zero-set search), catalogue.h (the cases), report.h (the
-// markdown report). This header holds what a caller needs: a case, its options and result.
+// Function surfaces (function_check.h has the details): in the surface's local frame,
+// 1. L (declared, or certified for "auto": marcher::compile's CompileReport) against the
+//    largest sampled secant slope of f, evaluated in double by double_expression.h (not the
+//    marcher's code), over random points of the ball and points on the zero set: a slope
+//    above L (beyond Options::gradient_rel_tol, rounding) fails, "bound below the sampled
+//    gradient: holes";
+// 2. f on the ball's sphere: f <= 0 anywhere fails, "the ball cuts the surface (clipped)";
+// 3. the marcher's value (marcher::evaluate on the surface compiled alone) against
+//    ZeroSetDistance on the double f, by check() below: a Result row like the others.
+//
+// The pieces, one file each: sampling.h (the shell points and the counter-based randomness),
+// mesh_distance.h (Embree's point queries, with reference/common/closest_point_on_triangle.h),
+// csg_distance.h (exact hard CSG), zero_set_distance.h (the numeric zero-set search),
+// double_expression.h (expressions in double), function_check.h (function surfaces),
+// catalogue.h (the cases), report.h (the markdown report). This header holds what a caller
+// needs: a case, its options and result.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -62,6 +80,17 @@ struct Options {
     double ratio_min = 1e-3;      // mean SDF/true ratios use points with |true| >= this
     bool paper_formulas = true;   // also report the paper's triangular-prism formula (errata)
     bool truth_self_check = true; // measure the numeric zero-set truth against the exact one
+    // Function surfaces (function_check.h): a sampled slope of f may exceed L by this share
+    // before it fails (rounding only: float noise differenced over 2e-3 R), and the spacing of
+    // the zero-set truth's seed grid is R / function_grid (0.01 for the unit ball, as
+    // kZeroSetH).
+    double gradient_rel_tol = 1e-4;
+    int function_grid = 100;
+    // The share of `samples` that a function surface's value row takes: its numeric truth is
+    // the costly part (about 0.3 ms a point for the torus on one core, 10 ms for the gyroid
+    // shell, whose sheets meet the unit sphere in creases that ZeroSetDistance polishes: 90 s
+    // of a loaded 2-core machine for 10000 points, 18 s for this share).
+    double function_value_share = 0.2;
 };
 
 struct Result {
