@@ -174,6 +174,7 @@ marchlab_test(experiments_tests experiments
   experiments/check_command_test.cpp
   experiments/validate_command_test.cpp
   experiments/sdfcheck_test.cpp
+  experiments/sdfcheck_function_test.cpp
   experiments/speedup_test.cpp
   experiments/regress_test.cpp
   experiments/figures_command_test.cpp
