@@ -73,12 +73,19 @@ double call(Function fn, int arity, const double* a, const marcher::PerlinTable&
     case Function::Length:
         return std::sqrt(a[0] * a[0] + a[1] * a[1] + (arity > 2 ? a[2] * a[2] : 0.0));
     case Function::Noise:
+        for (int k = 0; k < 3; ++k)
+            if (!(std::abs(a[k]) < 0x1p31)) return std::nan("");
         return double(marcher::perlin(noise, glm::vec3(float(a[0]), float(a[1]), float(a[2]))));
     }
     return std::nan("");
 }
 
 } // namespace
+
+float to_float(double v) {
+    if (std::abs(v) > double(FLT_MAX)) return v > 0.0 ? INFINITY : -INFINITY;
+    return float(v);
+}
 
 DoubleExpression::DoubleExpression(scene::Expression e, std::uint32_t noise_seed)
     : e_(std::move(e)), noise_(marcher::make_perlin_table(noise_seed)) {}

@@ -20,6 +20,8 @@
 //   seed, in float: perlin is a template over float and Dual only (the marcher's number
 //   types), so the point is rounded to float and the value is float's. Its gradient by
 //   differences then carries float rounding over the step (function_check.h's tolerance).
+//   Where an argument is not finite or |a| >= 2^31, beyond what perlin is defined for (its
+//   lattice index is an int), it is NaN.
 #pragma once
 
 #include "marcher/noise.h"
@@ -30,6 +32,10 @@
 #include <cstdint>
 
 namespace sdfcheck {
+
+// v as a float, beyond the float range +-inf (a plain conversion of a finite double beyond
+// it is undefined behaviour, and the sanitizer build says so).
+float to_float(double v);
 
 class DoubleExpression {
 public:

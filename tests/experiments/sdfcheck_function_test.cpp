@@ -191,6 +191,12 @@ TEST_CASE("the double evaluator equals closed forms of every function and operat
         seed_matters |= n != eval("noise(x, y, z)", p, 0);
     }
     CHECK(seed_matters);
+    // Beyond perlin's int lattice index, and at inf: NaN (no undefined conversion).
+    CHECK(std::isnan(eval("noise(x, y, z)", dvec3(3e9, 0, 0))));
+    CHECK(std::isnan(eval("noise(1/x, y, z)", dvec3(0.0))));
+    CHECK(sdfcheck::to_float(1e300) == INFINITY);
+    CHECK(sdfcheck::to_float(-1e300) == -INFINITY);
+    CHECK(sdfcheck::to_float(0.5) == 0.5f);
     CHECK(eval("noise(2*x, y, z)", dvec3(0.25, 1.5, -0.5), 3) ==
           double(marcher::perlin(t3, glm::vec3(0.5f, 1.5f, -0.5f))));
 
@@ -295,6 +301,15 @@ TEST_CASE("a ball that cuts the surface fails containment, naming the point", "[
     CHECK(cap.sphere_min == Approx(-0.001).margin(1e-6));
     CHECK(glm::length(cap.sphere_point - dvec3(0.9, 0, 0)) < 1e-3);
     CHECK_FALSE(cap.gradient_failed);
+
+    // No zero set in the ball at all: nothing to draw, and no value to judge.
+    const auto none = check_one("length(x, y, z) + 0.5", "1", 1.0);
+    CHECK(none.failed);
+    CHECK_FALSE(none.clipped);
+    CHECK_FALSE(none.gradient_failed);
+    CHECK(none.distance.samples == 0);
+    REQUIRE(none.reasons.size() == 1);
+    CHECK_THAT(none.reasons[0], Contains("no zero set in the ball"));
 }
 
 namespace {
