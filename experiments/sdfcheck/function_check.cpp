@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <variant>
 
 namespace sdfcheck {
@@ -246,7 +247,7 @@ void check_distance(const FunctionCase& c, std::shared_ptr<const DoubleExpressio
     d.truth_error = std::nan("");
     d.sample_share = o.function_value_share;
     // The seeds need only cover the zero set, which lies in the ball.
-    auto zs = std::make_shared<ZeroSetDistance>([drawn](vec3 p) { return float(drawn(p)); },
+    auto zs = std::make_shared<ZeroSetDistance>([drawn](vec3 p) { return to_float(drawn(p)); },
                                                 dvec3(-R), dvec3(R), h);
     if (zs->seed_count() == 0) {
         r.distance.name = d.name, r.distance.parameters = d.parameters;
@@ -259,7 +260,16 @@ void check_distance(const FunctionCase& c, std::shared_ptr<const DoubleExpressio
     }
     d.truth = [zs](dvec3 p) { return (*zs)(p); };
     d.shell_distance = [drawn, L](dvec3 p) { return drawn(p) / std::max(L, 1.0); };
-    r.distance = check(d, o);
+    try {
+        r.distance = check(d, o);
+    } catch (const std::runtime_error& e) {
+        // No shell point in 100000 tries (a declared L far below the gradient shrinks the
+        // proxy's shell), or a query the zero-set search could not refine.
+        r.distance.name = d.name, r.distance.parameters = d.parameters;
+        r.distance.truth_method = d.truth_method;
+        r.distance.documented = Claim::Bound;
+        r.reasons.push_back(std::string("the value could not be checked: ") + e.what());
+    }
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -95,8 +95,10 @@ std::string to_markdown(const std::vector<Result>& catalogue,
                 (f.certified ? "certified" : "declared") +
                 fmt(" | %.6g | %.4f | %d + %d | %.4g | %.4g | ", f.gradient_max, f.slack,
                     f.ball_samples, f.zero_set_samples, f.sphere_min, f.sphere_min / f.lipschitz) +
-                ratio(f.distance.mean_ratio) + " | " + ratio(f.distance.mean_ratio_inside) + " | " +
-                (f.failed ? "**FAIL**" : "pass") + fmt(" | %.2f |\n", f.seconds);
+                (f.distance.samples
+                     ? ratio(f.distance.mean_ratio) + " | " + ratio(f.distance.mean_ratio_inside)
+                     : std::string("- | -")) +
+                " | " + (f.failed ? "**FAIL**" : "pass") + fmt(" | %.2f |\n", f.seconds);
         }
         md += "\n";
         for (const auto& f : functions) {
