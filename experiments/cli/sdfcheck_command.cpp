@@ -136,8 +136,8 @@ void add_sdfcheck_command(CLI::App& app, const Invocation& inv) {
         "distance to its zero set. With --scene, only the function surfaces of those scene "
         "files are checked");
     cmd->add_option("--samples", args->options.samples,
-                    "Points per function (a function surface's ball, zero set and sphere get "
-                    "as many each)")
+                    "Points per function (a function surface gets as many in its ball, on its "
+                    "zero set and on its sphere, and a fifth of them for its value row)")
         ->transform(cli::int_range(1, 10000000))
         ->capture_default_str();
     cmd->add_option("--seed", args->options.seed, "Seed of the sample points")
