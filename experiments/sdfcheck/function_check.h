@@ -35,7 +35,9 @@
 //    max(|p| - R, f(p)), so that is the function the truth is found on (it equals the zero
 //    set of f where the ball contains the surface). Shell points are kept by
 //    |max(|p| - R, f)| / max(L, 1) <= Options::shell, which every point of the true shell
-//    passes where L is valid. Its seeds lie on a grid of spacing R / Options::function_grid.
+//    passes where L is valid; Options::function_value_share of Options::samples of them, as
+//    the numeric truth is the costly part. Its seeds lie on a grid of spacing
+//    R / Options::function_grid.
 //
 // A surface fails when any of the three does; FunctionResult::reasons says which.
 #pragma once
