@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, renders the canonical scenes into
 # results/renders/, validates the marcher against the exact Embree reference into
-# results/validation/, checks every SDF against true distances (results/sdfcheck.md) and
+# results/validation/, checks every SDF against true distances (results/sdfcheck.md, and
+# results/sdfcheck_functions.md for the function surfaces of scenes/functions.json) and
 # regenerates the paper's figures (results/figures/), checks the golden images and writes
 # results/reliability.md. Each output records how it was made.
 set -euo pipefail
@@ -71,6 +72,8 @@ bash experiments/validate/mandelbulb_step_factor.sh build
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md
+# The function surfaces of scenes/functions.json as written there (bounds declared and certified).
+./build/marchlab sdfcheck --scene scenes/functions.json --out results/sdfcheck_functions.md
 ./build/marchlab figures --scenes scenes --out results/figures
 
 # Every scene against its golden image (a regression fails the main job), and the record of

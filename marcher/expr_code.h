@@ -33,7 +33,8 @@
 //   mix(a, b, t) = a + (b - a) t; clamp(x, lo, hi) = min(max(x, lo), hi) with GLM's min and
 //   max (so lo > hi gives hi);
 // - length(a, b[, c]) rounds as glm::length; noise(x, y, z) is perlin() (noise.h) with the
-//   Program's table;
+//   Program's table, and NaN where an argument is NaN or at least 2^31 in magnitude (perlin's
+//   lattice index would not fit an int);
 // - exp, log, pow, asin, acos, atan, atan2 are the platform's float functions (glibc on the
 //   host, CUDA's libdevice on the device), which may differ by an ulp or so between the two.
 // Dual gradients follow dual.h's conventions at kinks and domain edges (finite there): a

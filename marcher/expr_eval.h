@@ -17,6 +17,7 @@
 #include "marcher/noise.h"
 
 #include <cfloat>
+#include <cmath>
 
 namespace marcher {
 
@@ -82,8 +83,14 @@ MARCH_HD inline S expr_apply(ExprOp op, S a, S b, S c, const PerlinTable& noise)
         return math::smoothstep(a, b, c);
     case ExprOp::Length3:
         return math::length(vec3_of<S>(a, b, c));
-    case ExprOp::Noise:
+    case ExprOp::Noise: {
+        // perlin() converts the lattice cell to int, defined for |p| < 2^31 only: NaN beyond
+        // (and for NaN), as the march takes any NaN, rather than undefined behaviour.
+        const glm::vec3 v = glm::abs(glm::vec3(math::value(a), math::value(b), math::value(c)));
+        constexpr float kLimit = 2147483648.0f; // 2^31
+        if (!(v.x < kLimit && v.y < kLimit && v.z < kLimit)) return S(NAN);
         return perlin(noise, vec3_of<S>(a, b, c));
+    }
     default: // the leaves, which expr_eval pushes itself
         return a;
     }

@@ -383,6 +383,11 @@ TEST_CASE("ops at the edges of their domains give the documented values", "[expr
     CHECK(d.v == -1.0f);
     d = at("noise(x, y, z)", vec3(3, -2, 7));
     CHECK(d.v == 0.0f); // zero at every lattice point
+    // Beyond perlin()'s int lattice index, and for NaN or infinity: NaN, not undefined.
+    CHECK(std::isnan(at("noise(x * 1e30, y, z)", vec3(1, 0, 0)).v));
+    CHECK(std::isnan(at("noise(x, y / 0, z)", vec3(0, 0, 0)).v));
+    CHECK(std::isnan(at("noise(x, y, z * 2147483648)", vec3(0, 0, -1)).v));
+    CHECK_FALSE(std::isnan(at("noise(x, y, z * 2147483520)", vec3(0, 0, -1)).v)); // below 2^31
 }
 
 namespace {
