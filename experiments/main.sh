@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, renders the canonical scenes into
 # results/renders/, validates the marcher against the exact Embree reference into
-# results/validation/, checks every SDF against true distances (results/sdfcheck.md) and
+# results/validation/, checks every SDF against true distances (results/sdfcheck.md, and
+# results/sdfcheck_functions.md for the function surfaces of scenes/functions.json) and
 # regenerates the paper's figures (results/figures/), checks the golden images and writes
 # results/reliability.md. Each output records how it was made.
 set -euo pipefail
@@ -63,9 +64,16 @@ bash experiments/validate/mandelbulb_step_factor.sh build
   --max-mask-percent 0.5 --max-dz-p99 1e-4 --min-within-bound 99.5
 ./build/marchlab validate scenes/smooth.json tests/data/perturbed.json --width 256 --height 256 \
   --preset precise --references povray --out results/validation/isosurface --floors
+# Function surfaces (scenes written as expressions) against POV-Ray's isosurfaces of the same
+# expressions, at the scene's own size.
+./build/marchlab validate scenes/functions.json --preset precise --references povray \
+  --out results/validation/functions --max-mask-percent 0.005 --max-id-percent 0.005 \
+  --max-dz-p99 1e-6 --max-dz-ulps-p99 3 --max-normal-p99 0.01
 
 # Every SDF and operator against true distances; the paper's figures.
 ./build/marchlab sdfcheck --out results/sdfcheck.md
+# The function surfaces of scenes/functions.json as written there (bounds declared and certified).
+./build/marchlab sdfcheck --scene scenes/functions.json --out results/sdfcheck_functions.md
 ./build/marchlab figures --scenes scenes --out results/figures
 
 # Every scene against its golden image (a regression fails the main job), and the record of

@@ -153,6 +153,7 @@ marchlab_test(reference_tests reference EXTERNAL
   reference/run_program_test.cpp
   reference/sdl_writer_test.cpp
   reference/povray_isosurface_test.cpp
+  reference/povray_function_test.cpp
   reference/render_povray_test.cpp
   reference/scene_export_test.cpp
   reference/render_blender_test.cpp)
@@ -174,6 +175,7 @@ marchlab_test(experiments_tests experiments
   experiments/check_command_test.cpp
   experiments/validate_command_test.cpp
   experiments/sdfcheck_test.cpp
+  experiments/sdfcheck_function_test.cpp
   experiments/speedup_test.cpp
   experiments/regress_test.cpp
   experiments/figures_command_test.cpp
@@ -249,6 +251,18 @@ add_test(NAME validate_far_ground_no_t_max
                  --floors --max-mask-percent 0
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(validate_far_ground_no_t_max PROPERTIES LABELS "experiments;external")
+
+# Function surfaces against POV-Ray's isosurfaces of the same expressions (scenes/functions.json,
+# its four certified examples and a declared bound), at a quarter of its size: the main job's
+# run (results/validation/functions/) holds the same limits at full size.
+add_test(NAME validate_functions_povray
+         COMMAND marchlab validate scenes/functions.json --width 440 --height 170
+                 --preset precise --references povray
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/validation-functions
+                 --max-mask-percent 0.05 --max-id-percent 0.05 --max-dz-p99 1e-6
+                 --max-dz-ulps-p99 3 --max-normal-p99 0.01
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate_functions_povray PROPERTIES LABELS "experiments;external")
 
 # Every pair of the four renderers on the canonical analytic scenes (issue: POV-Ray and Embree
 # depths to p99 <= 1e-4 of the extent, Blender within its tessellation bound, mask agreement
