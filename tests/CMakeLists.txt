@@ -318,3 +318,16 @@ if(NOT MARCHLAB_SANITIZE)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(layers_checker_catches_an_upward_include layers PROPERTIES LABELS house)
 endif()
+
+# The scale study's harness (experiments/scale/, issue 17) without its renders: the scene
+# generator is deterministic, its scenes load, no two of its primitives overlap (checked from
+# the JSON alone), and the table script records a refused render. A few seconds; not in the
+# sanitizer build (it checks the scripts, and marchlab only through `check`).
+if(NOT MARCHLAB_SANITIZE)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME scale_study_harness
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/scale_test.py
+                   $<TARGET_FILE:marchlab>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(scale_study_harness PROPERTIES LABELS experiments TIMEOUT 60)
+endif()
