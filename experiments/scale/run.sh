@@ -12,7 +12,8 @@
 # (SCALE_SCRATCH, default BUILD/scale-scratch, not committed), renders it at 512x512, 1 spp,
 # SCALE_THREADS threads (default: all hardware threads) with each backend under GNU time
 # (/usr/bin/time: peak resident memory), SCALE_REPEAT times (default 3; the table takes the
-# median render time), and records a render the marcher refuses (nonzero exit) with its
+# median render time), plus Embree once on a 1x1 image (its device and BVH build and one ray:
+# Embree's build is inside its render time), and records a render the marcher refuses (nonzero exit) with its
 # one-line message, once, and goes on (likewise a render stopped after SCALE_TIMEOUT seconds,
 # default 600). Then `marchlab validate` on the 10,000-sphere scene
 # against Embree with --floors (when spheres and 10000 are in the run). Writes
@@ -80,12 +81,14 @@ runs=$scratch/runs.tsv
 # measure KIND N BACKEND REP SCENE: one render; returns its exit status.
 measure() {
     local kind=$1 n=$2 backend=$3 rep=$4 scene=$5
-    local base="$scratch/runs/$kind-$n-$backend-$rep" rc=0 b0 b1 msg=""
+    local base="$scratch/runs/$kind-$n-$backend-$rep" rc=0 b0 b1 msg="" size=512 real=$backend
+    # embree-1x1: Embree on one pixel, whose time is its device and BVH build plus one ray.
+    [[ $backend != embree-1x1 ]] || size=1 real=embree
     rm -f "$base.json" "$base.time"
     b0=$(machine_busy)
     /usr/bin/time -f '%M %e %U %S' -o "$base.time" timeout "$limit" \
-        "$marchlab" render "$scene" --width 512 --height 512 --spp 1 --threads "$threads" \
-        --backend "$backend" -q -o "$base.png" --stats-json "$base.json" \
+        "$marchlab" render "$scene" --width "$size" --height "$size" --spp 1 --threads "$threads" \
+        --backend "$real" -q -o "$base.png" --stats-json "$base.json" \
         >"$base.out" 2>"$base.err" || rc=$?
     b1=$(machine_busy)
     # GNU time writes "Command exited with non-zero status N" before its format line.
@@ -126,6 +129,8 @@ for kind in "${kinds[@]}"; do
             done
             echo "run.sh: $kind n=$n $backend done" >&2
         done
+        # Where Embree's time goes: the same scene on one pixel, once.
+        measure "$kind" "$n" embree-1x1 1 "$scene" || true
     done
 done
 

@@ -24,6 +24,7 @@ import json
 import math
 import os
 import platform
+import re
 import statistics
 import sys
 
@@ -34,6 +35,9 @@ FLOOR_GROWTH_FROM, FLOOR_GROWTH_TO = 100, 100000
 FLOOR_VS_EMBREE = 3.0
 FLOOR_VALIDATE_N = 10000
 BACKENDS = ("cpu", "embree")
+# Embree on a 1x1 image, once per scene: its time is the device's start, the BVH build and one
+# ray, i.e. the part of the 512x512 render time that is not tracing.
+EMBREE_1PX = "embree-1x1"
 FIELDS = ("kind", "n", "backend", "rep", "rc", "rss_kib", "wall_seconds", "user_seconds",
           "sys_seconds", "other_cpu_seconds", "stats", "message")
 
@@ -155,7 +159,7 @@ def collect(args):
     for kind in kinds:
         for n in ns:
             row = {"kind": kind, "n": n}
-            for b in BACKENDS:
+            for b in BACKENDS + (EMBREE_1PX,):
                 mine = [r for r in runs if r["kind"] == kind and r["n"] == n and r["backend"] == b]
                 row[b] = summarise(mine) if mine else {"status": "not run"}
             c, e = row["cpu"], row["embree"]
@@ -263,8 +267,8 @@ def mib(kib):
 def table(data, kind):
     head = ("| n | load s | compile s | render s, marcher | render s, Embree (incl. build) | "
             "marcher / Embree | steps/ray mean (max) | leaf visits/eval | peak RSS MiB, "
-            "marcher | peak RSS MiB, Embree |")
-    lines = [head, "|" + " --- |" * 10]
+            "marcher | peak RSS MiB, Embree | Embree at 1x1 px s |")
+    lines = [head, "|" + " --- |" * 11]
     for r in data["rows"]:
         if r["kind"] != kind:
             continue
@@ -289,17 +293,21 @@ def table(data, kind):
         stopped = ("refused", "timed out")
         rss_c = mib(c.get("peak_rss_kib")) + (" (r)" if c["status"] in stopped else "")
         rss_e = mib(e.get("peak_rss_kib")) + (" (r)" if e["status"] in stopped else "")
+        one = r.get(EMBREE_1PX, {"status": "not run"})
+        one_text = fmt(one["median"]["seconds"]) if one["status"] == "ok" else one["status"]
         lines.append(f"| {r['n']:,} | {load_text} | {compile_text} | {render_c} | {render_e} | "
-                     f"{ratio} | {steps} | {leaves} | {rss_c} | {rss_e} |")
+                     f"{ratio} | {steps} | {leaves} | {rss_c} | {rss_e} | {one_text} |")
     return "\n".join(lines)
 
 
 def refusals(data):
+    """Refusals grouped by backend and message, the scene's path in it written SCENE."""
     seen = {}
     for r in data["rows"]:
         for b in BACKENDS:
             if r[b].get("status") in ("refused", "timed out"):
-                seen.setdefault((b, r[b]["message"]), []).append(f"{r['kind']} {r['n']:,}")
+                msg = re.sub(r"\S*scenes/[a-z]+-[0-9]+\.json", "SCENE", r[b]["message"])
+                seen.setdefault((b, msg), {}).setdefault(r["kind"], []).append(f"{r['n']:,}")
     return seen
 
 
@@ -398,6 +406,9 @@ def readme(data, plot_note):
         "*compile* is the marcher's compile to its flat program. Embree's render time includes "
         "building its BVH (`rtcCommitScene` runs inside the render today), so the ratio "
         "compares the marcher's render without its compile against Embree's with its build. "
+        "*Embree at 1x1 px* is the same scene rendered by Embree on one pixel, once: its "
+        "device start, BVH build and one ray, so the 512x512 time less it is about Embree's "
+        "tracing and shading. "
         "*steps/ray* is the marcher's SDF evaluations per pixel-centre ray; *leaf visits/eval* "
         "is the stats' `leaf_visits_per_evaluation` where the marcher reports one (n/a where "
         "it does not). Peak RSS is GNU time's maximum resident set of the whole process "
@@ -416,9 +427,10 @@ def readme(data, plot_note):
     if seen:
         lines += ["## Refusals", "",
                   "Renders that exited nonzero, with their one-line message (recorded once, not "
-                  "repeated):", ""]
+                  "repeated; every message in full in scale.json):", ""]
         for (b, msg), where in seen.items():
-            lines.append(f"- {'marcher' if b == 'cpu' else 'Embree'} at {', '.join(where)}: `{msg}`")
+            at = "; ".join(f"{kind} n = {', '.join(ns)}" for kind, ns in where.items())
+            lines.append(f"- {'marcher' if b == 'cpu' else 'Embree'}, {at}: `{msg}`")
         lines.append("")
     for kind in p["kinds"]:
         lines += [f"## {kind}", "", table(data, kind), ""]
