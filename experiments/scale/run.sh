@@ -12,11 +12,11 @@
 # (SCALE_SCRATCH, default BUILD/scale-scratch, not committed), renders it at 512x512, 1 spp,
 # SCALE_THREADS threads (default: all hardware threads) with each backend under GNU time
 # (/usr/bin/time: peak resident memory), SCALE_REPEAT times (default 3; the table takes the
-# median render time), plus Embree once on a 1x1 image (its device and BVH build and one ray:
-# Embree's build is inside its render time), and records a render the marcher refuses (nonzero exit) with its
-# one-line message, once, and goes on (likewise a render stopped after SCALE_TIMEOUT seconds,
-# default 600). Then `marchlab validate` on the 10,000-sphere scene
-# against Embree with --floors (when spheres and 10000 are in the run). Writes
+# median render time), plus Embree on a 1x1 image as often (its device and BVH build and one
+# ray: Embree's build is inside its render time). A render the marcher refuses (nonzero exit)
+# is recorded once with its one-line message, and the run goes on; likewise a render stopped
+# after SCALE_TIMEOUT seconds (default 600). Then `marchlab validate` on the 10,000-sphere
+# scene against Embree with --floors (when spheres and 10000 are in the run). Writes
 # OUTDIR/scale.json (every number and where it came from), OUTDIR/README.md (the tables and
 # the issue's floors) and OUTDIR/scale.png (log-log render time against n) through
 # experiments/scale/scale_table.py, and OUTDIR/validate/ (validate's summary) when it ran.
@@ -120,7 +120,7 @@ for kind in "${kinds[@]}"; do
         # recorded in results/ do not carry this machine's paths.
         scene=${scratch#"$root"/}/scenes/$kind-$n.json
         python3 experiments/scale/gen_scene.py --kind "$kind" --n "$n" --seed "$seed" -o "$scene"
-        for backend in cpu embree; do
+        for backend in cpu embree embree-1x1; do
             for ((rep = 1; rep <= repeat; ++rep)); do
                 if ! measure "$kind" "$n" "$backend" "$rep" "$scene"; then
                     echo "run.sh: $kind n=$n $backend: refused: $(tail -n 1 "$runs" | cut -f 12)" >&2
@@ -129,8 +129,6 @@ for kind in "${kinds[@]}"; do
             done
             echo "run.sh: $kind n=$n $backend done" >&2
         done
-        # Where Embree's time goes: the same scene on one pixel, once.
-        measure "$kind" "$n" embree-1x1 1 "$scene" || true
     done
 done
 

@@ -35,8 +35,8 @@ FLOOR_GROWTH_FROM, FLOOR_GROWTH_TO = 100, 100000
 FLOOR_VS_EMBREE = 3.0
 FLOOR_VALIDATE_N = 10000
 BACKENDS = ("cpu", "embree")
-# Embree on a 1x1 image, once per scene: its time is the device's start, the BVH build and one
-# ray, i.e. the part of the 512x512 render time that is not tracing.
+# Embree on a 1x1 image, as often as the others: its time is the device's start, the BVH
+# build and one ray, i.e. the part of the 512x512 render time that is not tracing.
 EMBREE_1PX = "embree-1x1"
 FIELDS = ("kind", "n", "backend", "rep", "rc", "rss_kib", "wall_seconds", "user_seconds",
           "sys_seconds", "other_cpu_seconds", "stats", "message")
@@ -406,7 +406,7 @@ def readme(data, plot_note):
         "*compile* is the marcher's compile to its flat program. Embree's render time includes "
         "building its BVH (`rtcCommitScene` runs inside the render today), so the ratio "
         "compares the marcher's render without its compile against Embree's with its build. "
-        "*Embree at 1x1 px* is the same scene rendered by Embree on one pixel, once: its "
+        "*Embree at 1x1 px* is the same scene rendered by Embree on one pixel (median): its "
         "device start, BVH build and one ray, so the 512x512 time less it is about Embree's "
         "tracing and shading. "
         "*steps/ray* is the marcher's SDF evaluations per pixel-centre ray; *leaf visits/eval* "
