@@ -68,12 +68,16 @@ struct DeviceProgram {
     DeviceArray<marcher::Material> materials;
     DeviceArray<marcher::Light> lights;
     DeviceArray<marcher::ExprInstr> expr;
+    DeviceArray<marcher::BvhNode> bvh_nodes;
+    DeviceArray<marcher::BvhItem> bvh_items;
     marcher::Program header;
     explicit DeviceProgram(const marcher::Program& p)
         : code(p.code, p.count), materials(p.materials, p.material_count),
-          lights(p.lights, p.light_count), expr(p.expr, p.expr_count), header(p) {
+          lights(p.lights, p.light_count), expr(p.expr, p.expr_count),
+          bvh_nodes(p.bvh_nodes, p.bvh_node_count), bvh_items(p.bvh_items, p.bvh_item_count),
+          header(p) {
         header.code = code.ptr, header.materials = materials.ptr, header.lights = lights.ptr;
-        header.expr = expr.ptr;
+        header.expr = expr.ptr, header.bvh_nodes = bvh_nodes.ptr, header.bvh_items = bvh_items.ptr;
     }
 };
 
@@ -82,7 +86,9 @@ size_t array_bytes(const marcher::Program& p) {
     return size_t(p.count) * sizeof(marcher::Instr) +
            size_t(p.material_count) * sizeof(marcher::Material) +
            size_t(p.light_count) * sizeof(marcher::Light) +
-           size_t(p.expr_count) * sizeof(marcher::ExprInstr);
+           size_t(p.expr_count) * sizeof(marcher::ExprInstr) +
+           size_t(p.bvh_node_count) * sizeof(marcher::BvhNode) +
+           size_t(p.bvh_item_count) * sizeof(marcher::BvhItem);
 }
 
 // One CUDA event, destroyed on every path (also when its partner's creation throws).

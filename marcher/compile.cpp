@@ -1,6 +1,7 @@
 #include "marcher/compile.h"
 
 #include "marcher/bounds.h"
+#include "marcher/bvh_build.h"
 #include "marcher/compiled_program.h"
 #include "marcher/expr_compile.h"
 #include "marcher/expr_lipschitz.h"
@@ -34,6 +35,9 @@ float estimate_step_factor(Op op) {
         return 0.0f;
     }
 }
+
+// Unions of fewer operands stay folds (with Bounds): their scan is as cheap as a traversal.
+constexpr int kBvhMinOperands = 8;
 
 bool is_hard_union(const scene::Csg& c) {
     return c.op == scene::CsgOp::Union && !(c.smooth && c.k > 0.0f);
@@ -86,9 +90,9 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n,
 
 class Emitter {
 public:
-    Emitter(CompiledProgram& prog, const std::string& source, bool bounds,
+    Emitter(CompiledProgram& prog, const std::string& source, bool bounds, bool bvh,
             const LipschitzBounds& lipschitz)
-        : prog_(prog), code_(prog.arrays().code), source_(source), bounds_(bounds),
+        : prog_(prog), code_(prog.arrays().code), source_(source), bounds_(bounds), bvh_(bvh),
           lipschitz_(lipschitz) {}
 
     // `guardable`: n is an operand of a hard union after its first, where a Bound may skip it.
@@ -114,6 +118,12 @@ public:
         const Xf xf = compose(parent, n.transform);
         const int material = n.material.value_or(inherited_material);
         if (const auto* csg = std::get_if<scene::Csg>(&n.shape)) {
+            if (is_hard_union(*csg) && wants_bvh(csg->children.size())) {
+                std::vector<const scene::Node*> operands;
+                for (const auto& c : csg->children) operands.push_back(&c);
+                bvh_union(operands, xf, material, surface, n);
+                return;
+            }
             for (size_t i = 0; i < csg->children.size(); ++i) {
                 node(csg->children[i], xf, material, surface, i > 0 && is_hard_union(*csg));
                 if (i > 0) combinator(*csg, n, xf.s);
@@ -141,6 +151,54 @@ public:
         Instr& in = push();
         in.op = Op::Union;
         grow(-1, n);
+    }
+
+    // Whether a hard union of this many operands goes under a hierarchy (bvh.h): where bounds
+    // are on, it has enough operands, and it is not inside another one's operand (the nesting
+    // stays one level deep).
+    bool wants_bvh(size_t operands) const {
+        return bounds_ && bvh_ && !in_bvh_ && operands >= size_t(kBvhMinOperands);
+    }
+
+    // A BvhUnion over the operands, each emitted as its own block after it. surface < 0: each
+    // operand is the top-level surface of its index. `at` names the union in messages.
+    void bvh_union(const std::vector<const scene::Node*>& operands, const Xf& xf, int material,
+                   int surface, const scene::Node& at) {
+        const size_t head = code_.size();
+        push().op = Op::BvhUnion;
+        const int depth = depth_;
+        in_bvh_ = true;
+        std::vector<BvhItem> bounded, unbounded;
+        for (size_t k = 0; k < operands.size(); ++k) {
+            BvhItem it;
+            it.begin = std::int32_t(code_.size());
+            depth_ = 0; // a block runs on a stack of its own
+            node(*operands[k], xf, material, surface < 0 ? int(k) : surface, false);
+            it.end = std::int32_t(code_.size());
+            it.index = std::int32_t(k);
+            if (const auto ball = bounding_ball(*operands[k], xf)) {
+                // as a Bound's: slack for float rounding
+                const float slack = 1e-5f * (ball->r + glm::length(ball->c));
+                it.ball = glm::vec4(ball->c, ball->r + slack);
+                bounded.push_back(it);
+            } else {
+                it.ball = glm::vec4(0.0f, 0.0f, 0.0f, INFINITY);
+                unbounded.push_back(it);
+            }
+        }
+        in_bvh_ = false;
+        depth_ = depth;
+        auto& a = prog_.arrays();
+        const int root = build_bvh(std::move(bounded), a.bvh_nodes, a.bvh_items);
+        const size_t unbounded_begin = a.bvh_items.size();
+        a.bvh_items.insert(a.bvh_items.end(), unbounded.begin(), unbounded.end());
+        if (a.bvh_items.size() >= size_t(1) << 24 || a.bvh_nodes.size() >= size_t(1) << 24)
+            throw CompileError(source_ + ": " + at.path +
+                               ": more than 2^24 operands of unions under hierarchies");
+        Instr& in = code_[head];
+        in.param = glm::vec4(float(root), float(unbounded_begin), float(unbounded.size()), 0.0f);
+        in.skip = std::int32_t(code_.size() - head - 1);
+        grow(+1, at);
     }
 
 private:
@@ -225,6 +283,8 @@ private:
 
     CompiledProgram& prog_;
     std::vector<Instr>& code_;
+    bool in_bvh_ = false; // emitting an operand's block of a BvhUnion
+    bool bvh_ = false;
     const std::string& source_;
     bool bounds_;
     const LipschitzBounds& lipschitz_;
@@ -262,14 +322,21 @@ Material convert(const scene::Material& m) {
     return out;
 }
 
-void code(CompiledProgram& prog, const scene::Scene& scene, bool bounds,
+void code(CompiledProgram& prog, const scene::Scene& scene, bool bounds, bool bvh,
           const LipschitzBounds& lipschitz) {
     prog.stack_depth = 0, prog.all_bounds = true;
-    prog.arrays().code.clear(), prog.arrays().expr.clear();
-    Emitter emit(prog, scene.source, bounds, lipschitz);
-    for (size_t i = 0; i < scene.surfaces.size(); ++i) {
-        emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);
-        if (i > 0) emit.top_level_union(scene.surfaces[i]);
+    auto& a = prog.arrays();
+    a.code.clear(), a.expr.clear(), a.bvh_nodes.clear(), a.bvh_items.clear();
+    Emitter emit(prog, scene.source, bounds, bvh, lipschitz);
+    if (emit.wants_bvh(scene.surfaces.size())) {
+        std::vector<const scene::Node*> surfaces;
+        for (const auto& n : scene.surfaces) surfaces.push_back(&n);
+        emit.bvh_union(surfaces, Xf{}, -1, -1, scene.surfaces[0]);
+    } else {
+        for (size_t i = 0; i < scene.surfaces.size(); ++i) {
+            emit.node(scene.surfaces[i], Xf{}, -1, int(i), i > 0);
+            if (i > 0) emit.top_level_union(scene.surfaces[i]);
+        }
     }
     prog.bind();
 }
@@ -311,15 +378,16 @@ compile_scene(const scene::Scene& scene, const CompileOptions& options, CompileR
 
     // Without bounds first: its errors (a stack too deep, an expression too long) are the
     // user's. With them, a guard adds no stack depth, so it cannot fail where that did not.
-    code(*prog, scene, false, lipschitz);
-    prog->options = {.bounds = false, .clip = false};
+    code(*prog, scene, false, false, lipschitz);
+    prog->options = {.bounds = false, .bvh = false, .clip = false};
     if (options.clip) {
         build_regions(scene, prog->regions);
         prog->options.clip = prog->regions.count > 0;
     }
     if (options.bounds) {
-        code(*prog, scene, true, lipschitz);
+        code(*prog, scene, true, options.bvh, lipschitz);
         prog->options.bounds = true;
+        prog->options.bvh = prog->bvh_node_count > 0 || prog->bvh_item_count > 0;
     }
     return prog;
 }

@@ -10,6 +10,10 @@ struct CompileOptions {
     // Guard costly operands of hard unions with bounding spheres (Op::Bound, bounds.h). The
     // distances are unchanged; only work is saved.
     bool bounds = true;
+    // With bounds: put hard unions of 8 or more operands (the top-level surfaces included)
+    // under a bounding-volume hierarchy (Op::BvhUnion, bvh.h), visited nearest first, instead
+    // of a fold of Bounds. The same distances and leaves, bit for bit.
+    bool bvh = true;
     // Build the ray-clipping regions (Program::regions, ray_clip.h); without them rays are
     // marched from t = 0 to t_max.
     bool clip = true;

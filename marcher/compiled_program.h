@@ -29,6 +29,8 @@ public:
         std::vector<Material> materials;
         std::vector<Light> lights;
         std::vector<ExprInstr> expr;
+        std::vector<BvhNode> bvh_nodes;
+        std::vector<BvhItem> bvh_items;
     };
     Arrays& arrays() { return arrays_; }
     const Arrays& arrays() const { return arrays_; }
@@ -39,12 +41,16 @@ public:
         materials = arrays_.materials.data(), material_count = int(arrays_.materials.size());
         lights = arrays_.lights.data(), light_count = int(arrays_.lights.size());
         expr = arrays_.expr.data(), expr_count = int(arrays_.expr.size());
+        bvh_nodes = arrays_.bvh_nodes.data(), bvh_node_count = int(arrays_.bvh_nodes.size());
+        bvh_items = arrays_.bvh_items.data(), bvh_item_count = int(arrays_.bvh_items.size());
     }
 
     // The bytes the arrays take (what the device must hold besides the header).
     std::size_t array_bytes() const {
         return arrays_.code.size() * sizeof(Instr) + arrays_.materials.size() * sizeof(Material) +
-               arrays_.lights.size() * sizeof(Light) + arrays_.expr.size() * sizeof(ExprInstr);
+               arrays_.lights.size() * sizeof(Light) + arrays_.expr.size() * sizeof(ExprInstr) +
+               arrays_.bvh_nodes.size() * sizeof(BvhNode) +
+               arrays_.bvh_items.size() * sizeof(BvhItem);
     }
 
 private:

@@ -111,8 +111,8 @@ MARCH_HD inline bool bound_skips(float bound, float so_far) {
 // {d, leaf} pair whose d is a Real (eval_gradient.h's DualSample).
 template <Op op, class Smp>
 MARCH_HD inline Smp combine_op(float k, Smp a, Smp b) {
-    if constexpr (op == Op::Union)
-        return a.d <= b.d ? a : b;
+    if constexpr (op == Op::Union) // a NaN operand wins, the left one first (bvh.h relies on it)
+        return a.d <= b.d || math::value(a.d) != math::value(a.d) ? a : b;
     else if constexpr (op == Op::Intersection)
         return a.d >= b.d ? a : b;
     else if constexpr (op == Op::Difference)
@@ -170,10 +170,14 @@ MARCH_HD inline auto dispatch(Op op, F&& f) {
     }
 }
 
-MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {
+// Code [begin, end) at p, with a stack of its own. kTop: the program's own code, where a
+// BvhUnion may stand; its operands' blocks are evaluated with kTop = false (they hold none).
+template <bool kTop>
+MARCH_HD inline Sample evaluate_range(const Program& prog, int begin, int end, glm::vec3 p,
+                                      int* visits) {
     Sample stack[kMaxStack];
     int sp = 0;
-    for (int i = 0; i < prog.count; ++i) {
+    for (int i = begin; i < end; ++i) {
         const Instr& in = prog.code[i];
         if (in.op == Op::Bound) {
             if (bound_skips(bound_distance(in, p), stack[sp - 1].d)) {
@@ -181,6 +185,16 @@ MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {
                 i += in.skip;
             }
             continue;
+        }
+        if constexpr (kTop) {
+            if (in.op == Op::BvhUnion) {
+                stack[sp++] = bvh_union(
+                    bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, Sample{kFarAway, -1},
+                    [&](int b, int e) { return evaluate_range<false>(prog, b, e, p, visits); },
+                    visits);
+                i += in.skip;
+                continue;
+            }
         }
         dispatch(in.op, [&]<Op op>() {
             if constexpr (is_leaf(op)) {
@@ -192,6 +206,15 @@ MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {
         });
     }
     return sp > 0 ? stack[0] : Sample{kFarAway, -1};
+}
+
+MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {
+    return evaluate_range<true>(prog, 0, prog.count, p, nullptr);
+}
+
+// evaluate(), and the number of the BvhUnions' operands it evaluated (for the scale study).
+inline Sample evaluate_counting(const Program& prog, glm::vec3 p, int& bvh_visits) {
+    return evaluate_range<true>(prog, 0, prog.count, p, &bvh_visits);
 }
 
 } // namespace marcher

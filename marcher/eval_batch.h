@@ -81,12 +81,23 @@ struct DistanceLanes {
     void combine(float k, int n, const DistanceLanes& b) {
         combine_lanes<op>(k, n, v, leaf, b.v, b.leaf);
     }
+    // A BvhUnion, lane by lane: each lane's traversal takes its own path.
+    void bvh_union_lanes(const Program& prog, const Instr& in, const PointBatch& pts, int n) {
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 p(pts.x[i], pts.y[i], pts.z[i]);
+            const Sample s = bvh_union(
+                bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, Sample{kFarAway, -1},
+                [&](int b, int e) { return evaluate_range<false>(prog, b, e, p, nullptr); });
+            v[i] = s.d, leaf[i] = s.leaf;
+        }
+    }
 };
 
 // The batched interpreter, generic over a stack level's lanes (DistanceLanes here,
 // eval_batch_gradient.h's GradientLanes): stack[0] holds the result of lane i < n <= kBatch.
 // Lanes gives `v` and `leaf` arrays, set_far(i), eval_leaf<op> and combine<op>.
 //
+// A BvhUnion is evaluated lane by lane (bvh_union_lanes): its traversal is each point's own.
 // A Bound skips its subtree when every lane may skip it. When only some may, the subtree is
 // evaluated for all and those lanes' results are replaced by the skip value afterwards, so
 // each lane still gets exactly what evaluate() gives its point.
@@ -119,7 +130,10 @@ inline void interpret_batch(const Program& prog, const PointBatch& pts, int n,
             }
             continue;
         }
-        if (is_leaf(in.op)) {
+        if (in.op == Op::BvhUnion) {
+            stack[sp++].bvh_union_lanes(prog, in, pts, n);
+            c += in.skip;
+        } else if (is_leaf(in.op)) {
             dispatch(in.op, [&]<Op op>() {
                 if constexpr (is_leaf(op)) stack[sp].template eval_leaf<op>(prog, in, c, pts, n);
             });

@@ -57,7 +57,9 @@ inline void combine_gradient_lanes(float k, int n, float* __restrict av, float* 
         // Difference keeps -b where b decides: combine_op's {-b.d, b.leaf}, gradient negated.
         constexpr float s = op == Op::Difference ? -1.0f : 1.0f;
         for (int i = 0; i < n; ++i) {
-            const bool keep_a = op == Op::Union ? av[i] <= bv[i] : av[i] >= s * bv[i];
+            // Union: a NaN operand wins, the left one first (as eval.h's combine_op)
+            const bool keep_a =
+                op == Op::Union ? av[i] <= bv[i] || av[i] != av[i] : av[i] >= s * bv[i];
             av[i] = keep_a ? av[i] : s * bv[i];
             agx[i] = keep_a ? agx[i] : s * bgx[i];
             agy[i] = keep_a ? agy[i] : s * bgy[i];
@@ -91,6 +93,16 @@ struct GradientLanes {
     template <Op op>
     void combine(float k, int n, const GradientLanes& b) {
         combine_gradient_lanes<op>(k, n, v, gx, gy, gz, leaf, b.v, b.gx, b.gy, b.gz, b.leaf);
+    }
+    // A BvhUnion, lane by lane (as DistanceLanes').
+    void bvh_union_lanes(const Program& prog, const Instr& in, const PointBatch& pts, int n) {
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 p(pts.x[i], pts.y[i], pts.z[i]);
+            const DualSample s = bvh_union(
+                bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, DualSample{Dual(kFarAway), -1},
+                [&](int b, int e) { return evaluate_range_with_gradient<false>(prog, b, e, p); });
+            v[i] = s.d.v, gx[i] = s.d.g.x, gy[i] = s.d.g.y, gz[i] = s.d.g.z, leaf[i] = s.leaf;
+        }
     }
 };
 

@@ -44,10 +44,13 @@ MARCH_HD inline Dual eval_primitive_with_gradient(const Program& prog, const Ins
     return {d.v, in.translate_only ? d.g : d.g * in.xf.to_local};
 }
 
-MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3 p) {
+// Code [begin, end) at p, as eval.h's evaluate_range.
+template <bool kTop>
+MARCH_HD inline DualSample evaluate_range_with_gradient(const Program& prog, int begin, int end,
+                                                        glm::vec3 p) {
     DualSample stack[kMaxStack];
     int sp = 0;
-    for (int i = 0; i < prog.count; ++i) {
+    for (int i = begin; i < end; ++i) {
         const Instr& in = prog.code[i];
         if (in.op == Op::Bound) {
             if (bound_skips(bound_distance(in, p), stack[sp - 1].d.v)) {
@@ -55,6 +58,17 @@ MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3
                 i += in.skip;
             }
             continue;
+        }
+        if constexpr (kTop) {
+            if (in.op == Op::BvhUnion) {
+                stack[sp++] =
+                    bvh_union(bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p,
+                              DualSample{Dual(kFarAway), -1}, [&](int b, int e) {
+                                  return evaluate_range_with_gradient<false>(prog, b, e, p);
+                              });
+                i += in.skip;
+                continue;
+            }
         }
         dispatch(in.op, [&]<Op op>() {
             if constexpr (is_leaf(op)) {
@@ -65,8 +79,12 @@ MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3
             }
         });
     }
-    if (sp == 0) return {kFarAway, glm::vec3(0.0f), -1};
-    return {stack[0].d.v, stack[0].d.g, stack[0].leaf};
+    return sp > 0 ? stack[0] : DualSample{Dual(kFarAway), -1};
+}
+
+MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3 p) {
+    const DualSample r = evaluate_range_with_gradient<true>(prog, 0, prog.count, p);
+    return {r.d.v, r.d.g, r.leaf};
 }
 
 } // namespace marcher

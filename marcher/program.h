@@ -13,6 +13,7 @@
 // evaluation needs no transform stack.
 #pragma once
 
+#include "marcher/bvh.h"
 #include "marcher/camera.h"
 #include "marcher/compile_options.h"
 #include "marcher/expr_code.h"
@@ -52,6 +53,9 @@ enum class Op : unsigned char {
     // after its first: where the point is farther from the sphere than the union's value so
     // far, the subtree cannot lower it, so it is skipped (its value taken as kFarAway).
     Bound,
+    // the hard union of its operands, whose code (one block each) follows it for `skip`
+    // instructions, through a bounding-volume hierarchy (bvh.h; param: bvh_ref)
+    BvhUnion,
 };
 
 MARCH_HD constexpr bool is_leaf(Op op) {
@@ -80,6 +84,12 @@ struct Instr {
 // instructions, which compile() checks (kMaxExprPool).
 MARCH_HD inline ExprCode function_code(const Instr& in) {
     return {std::int32_t(in.param.y), std::int32_t(in.param.z), std::int32_t(in.param.w)};
+}
+
+// A BvhUnion's hierarchy in Program::bvh_nodes and bvh_items, held in param as floats (exact:
+// compile() keeps both arrays below 2^24).
+MARCH_HD inline BvhRef bvh_ref(const Instr& in) {
+    return {int(in.param.x), int(in.param.y), int(in.param.z)};
 }
 
 // The one fixed capacity: the evaluation stack, a local array of every evaluator (a GPU
@@ -118,6 +128,12 @@ struct Program {
     // The code of every Function leaf, one pool (expr_code.h says why).
     int expr_count = 0;
     ExprInstr* expr = nullptr;
+
+    // The hierarchies of every BvhUnion, one pool each for nodes and items.
+    int bvh_node_count = 0;
+    BvhNode* bvh_nodes = nullptr;
+    int bvh_item_count = 0;
+    BvhItem* bvh_items = nullptr;
 
     CameraPose camera; // the image size, spp and seed are the render's (frame.h)
 };

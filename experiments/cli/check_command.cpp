@@ -91,9 +91,11 @@ void print_report(const render::SceneReport& r, const scene::Scene& s) {
                                .c_str()
                          : "none",
                 r.unbounded.empty() ? "none" : surface_list(r.unbounded).c_str());
-    std::printf("  marcher: %s, stack depth %d, bounding spheres %s, ray clipping %s\n",
+    std::printf("  marcher: %s, stack depth %d, bounding spheres %s, hierarchy %s, ray clipping "
+                "%s\n",
                 count(r.instructions, "instruction", "instructions").c_str(), r.stack_depth,
-                r.compiled.bounds ? "on" : "off", r.compiled.clip ? "on" : "off");
+                r.compiled.bounds ? "on" : "off", r.compiled.bvh ? "on" : "off",
+                r.compiled.clip ? "on" : "off");
     for (const auto& ref : r.references)
         std::printf("  %s: %s\n", render::backend_name(ref.backend), reference_text(ref).c_str());
     std::printf("  probe: %d of %d pixel-centre rays hit (%dx%d spread over the image, %d aimed at "
@@ -151,6 +153,7 @@ nlohmann::json report_json(const render::SceneReport& r) {
                  {{"instructions", r.instructions},
                   {"stack_depth", r.stack_depth},
                   {"bounds", r.compiled.bounds},
+                  {"bvh", r.compiled.bvh},
                   {"clip", r.compiled.clip}}},
                 {"references", refs},
                 {"probe",

@@ -16,6 +16,7 @@ marcher::Preset MarchOptions::preset_with_overrides() const {
     if (normals) mp.normals = *normals == "ad" ? marcher::Normals::Ad : marcher::Normals::Central;
     if (bounds) p.compile.bounds = *bounds;
     if (clip) p.compile.clip = *clip;
+    if (bvh) p.compile.bvh = *bvh;
     return p;
 }
 
@@ -65,6 +66,14 @@ void add_march_options(CLI::App* cmd, MarchOptions& m) {
     cmd->add_flag_callback(
         "--no-bounds", [&m] { m.bounds = false; },
         "Evaluate every subtree at every point (overrides the preset)");
+    cmd->add_flag_callback(
+        "--bvh", [&m] { m.bvh = true; },
+        "With bounds, put unions of 8 or more operands under a bounding-volume hierarchy, "
+        "visited nearest first (overrides the preset)");
+    cmd->add_flag_callback(
+        "--no-bvh", [&m] { m.bvh = false; },
+        "With bounds, fold every union's operands one by one, each guarded by its bounding "
+        "sphere (overrides the preset)");
     cmd->add_flag_callback(
         "--refine", [&m] { m.refine = true; },
         "Refine each hit to the SDF's zero along the ray (overrides the preset)");

@@ -1,5 +1,5 @@
 // The march options shared by every subcommand that runs the marcher: --preset, the march
-// parameters (--eps, ...) and the compile options (--bounds, --clip).
+// parameters (--eps, ...) and the compile options (--bounds, --bvh, --clip).
 #pragma once
 
 #include "marcher/preset.h"
@@ -12,7 +12,7 @@
 struct MarchOptions {
     std::string preset = "precise";
     std::optional<float> eps, min_step, t_max, normal_h, omega, footprint;
-    std::optional<bool> bounds, clip, refine;
+    std::optional<bool> bounds, bvh, clip, refine;
     std::optional<std::string> normals;
     std::optional<int> max_steps;
 

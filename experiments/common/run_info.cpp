@@ -64,7 +64,7 @@ nlohmann::json to_json(const marcher::MarchParams& mp) {
 }
 
 nlohmann::json to_json(const marcher::CompileOptions& co) {
-    return {{"bounds", co.bounds}, {"clip", co.clip}};
+    return {{"bounds", co.bounds}, {"bvh", co.bvh}, {"clip", co.clip}};
 }
 
 nlohmann::json to_json(const marcher::Preset& p) {

@@ -221,7 +221,8 @@ TEST_CASE("unbounded nodes have no ball; a difference is bounded by its first op
 TEST_CASE("bounding spheres skip work but not distance", "[bounds]") {
     const std::string surfaces = random_spheres(40, 7);
     const scene::Scene desc = scene::parse_scene(test::scene_json(surfaces), "t.json");
-    const auto with = marcher::compile(desc);
+    // The fold of Bounds (the hierarchy, bvh_test.cpp, would take these 40 surfaces).
+    const auto with = marcher::compile(desc, {.bounds = true, .bvh = false, .clip = true});
     const auto without = marcher::compile(desc, kPlain);
     std::vector<int> bounds;
     for (int i = 0; i < with->count; ++i)
