@@ -6,6 +6,7 @@
 #include "marcher/node_transform.h"
 #include "marcher/sdf_procedural.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -44,16 +45,20 @@ using LipschitzBounds = std::map<std::string, float>;
 // Certification is deterministic and takes up to seconds (a rounded box spends its whole box
 // budget), and one command compiles a scene several times (check, validate: the marcher and the
 // POV-Ray export), so each expression and ball is certified once per process.
-LipschitzCertificate certificate_of(const scene::FunctionSurface& f) {
+LipschitzCertificate certificate_of(const scene::Expression& folded, float radius) {
     static std::mutex mutex;
     static std::map<std::pair<std::string, float>, LipschitzCertificate> memo;
-    auto key = std::make_pair(scene::to_string(f.expression), f.bound_radius);
+    auto key = std::make_pair(scene::to_string(folded), radius);
     const std::lock_guard<std::mutex> lock(mutex);
     auto it = memo.find(key);
     if (it == memo.end())
-        it = memo.emplace(std::move(key), certify_lipschitz(f.expression, f.bound_radius)).first;
+        it = memo.emplace(std::move(key), certify_lipschitz(folded, radius)).first;
     return it->second;
 }
+
+// The bounds a leaf can be divided by: 1 / L must be a normal float, and f / L must not
+// vanish below float resolution (an L of 1e30 makes the whole ball read as surface).
+constexpr float kMinLipschitz = 1e-30f, kMaxLipschitz = 1e30f;
 
 void function_bounds(const scene::Scene& scene, const scene::Node& n,
                      std::vector<FunctionReport>& report) {
@@ -63,11 +68,27 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n,
     }
     const auto* f = std::get_if<scene::FunctionSurface>(&n.shape);
     if (!f) return;
+    // Folded and lowered first: a constant that is infinite in float, or code past the
+    // limits, is refused before seconds of certification.
+    scene::Expression folded;
+    try {
+        folded = fold_constants(f->expression);
+        (void)lower_expression(folded);
+    } catch (const std::invalid_argument& e) {
+        throw CompileError(scene.source + ": " + n.path + ".sdf: " + e.what());
+    }
     FunctionReport r{n.path, 0.0f, !f->lipschitz, ""};
     if (f->lipschitz) {
         r.lipschitz = *f->lipschitz;
+        if (!(r.lipschitz <= kMaxLipschitz && r.lipschitz >= kMinLipschitz)) {
+            std::ostringstream l;
+            l << r.lipschitz;
+            throw CompileError(scene.source + ": " + n.path + ".lipschitz: " + l.str() +
+                               " is outside [1e-30, 1e30], where f / L stays a float the march "
+                               "can step by");
+        }
     } else {
-        const LipschitzCertificate c = certificate_of(*f);
+        const LipschitzCertificate c = certificate_of(folded, f->bound_radius);
         if (c.refusal) {
             std::ostringstream radius;
             radius << f->bound_radius;
@@ -75,8 +96,20 @@ void function_bounds(const scene::Scene& scene, const scene::Node& n,
                                ".lipschitz: cannot certify \"auto\" over the ball of radius " +
                                radius.str() + ": sdf: " + c.refusal->message);
         }
-        // Rounded up to a float, so the step never exceeds what the certificate allows.
-        r.lipschitz = std::nextafter(float(c.bound), std::numeric_limits<float>::infinity());
+        if (!(c.bound <= double(kMaxLipschitz))) {
+            std::ostringstream b;
+            b << c.bound;
+            throw CompileError(scene.source + ": " + n.path +
+                               ".lipschitz: cannot use \"auto\": "
+                               "the certified bound " +
+                               b.str() +
+                               " is above 1e30, where f / L "
+                               "vanishes below float resolution (rescale the function)");
+        }
+        // Rounded up to a float, so the step never exceeds what the certificate allows; a
+        // constant function certifies 0, and any L bounds it.
+        r.lipschitz = std::max(
+            std::nextafter(float(c.bound), std::numeric_limits<float>::infinity()), kMinLipschitz);
         r.certificate = describe(c);
     }
     report.push_back(std::move(r));
@@ -211,10 +244,18 @@ private:
     static void leaf(Instr&, const scene::FunctionSurface&) {} // function() below
 
     // Lowered into the Program's pool; its errors (code or stack too large) name the node.
+    // Identical expressions share their code in the pool (its 256 instructions are the scene's).
     void function(Instr& in, const scene::FunctionSurface& f, const scene::Node& n) {
         try {
-            const ExprCode c =
-                append_expression(prog_.expr, prog_.expr_count, lower_expression(f.expression));
+            const scene::Expression folded = fold_constants(f.expression);
+            const std::string text = scene::to_string(folded);
+            auto known = shared_code_.find(text);
+            if (known == shared_code_.end())
+                known = shared_code_
+                            .emplace(text, append_expression(prog_.expr, prog_.expr_count,
+                                                             lower_expression(folded)))
+                            .first;
+            const ExprCode c = known->second;
             in.op = Op::Function;
             in.param =
                 glm::vec4(f.bound_radius, float(c.begin), float(c.count), float(c.stack_depth));
@@ -226,6 +267,7 @@ private:
     static void leaf(Instr&, const scene::Csg&) {}
 
     Program& prog_;
+    std::map<std::string, ExprCode> shared_code_; // by the folded expression's text
     const std::string& source_;
     bool bounds_;
     const LipschitzBounds& lipschitz_;

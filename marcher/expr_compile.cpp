@@ -3,6 +3,7 @@
 #include "marcher/expr_eval.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -99,6 +100,63 @@ ExprOp node_op(const scene::ExprNode& n) {
 }
 
 } // namespace
+
+scene::Expression fold_constants(const scene::Expression& e) {
+    const int count = int(e.nodes.size());
+    std::vector<char> constant(count, 0);
+    std::vector<float> value(count, 0.0f);
+    const PerlinTable no_table{}; // never read: noise is not folded
+    for (int i = 0; i < count; ++i) {
+        const scene::ExprNode& n = e.nodes[i];
+        const ExprOp op = node_op(n);
+        const int arity = expr_arity(op);
+        if (n.arity != arity) refuse(n, "operand count does not fit the operation");
+        float arg[scene::kMaxArgs] = {0.0f, 0.0f, 0.0f};
+        bool all_constant = op != ExprOp::Noise;
+        for (int k = 0; k < arity; ++k) {
+            const int a = n.args[k];
+            if (a < 0 || a >= i) refuse(n, "an operand that is not an earlier node");
+            all_constant = all_constant && constant[a];
+            arg[k] = value[a];
+        }
+        if (op == ExprOp::Const) {
+            constant[i] = 1, value[i] = n.number;
+        } else if (arity > 0 && all_constant) {
+            constant[i] = 1;
+            value[i] = expr_apply<float>(op, arg[0], arg[1], arg[2], no_table);
+            if (!std::isfinite(value[i]))
+                refuse(n, "this constant part is " +
+                              std::string(std::isnan(value[i]) ? "NaN" : "infinite") +
+                              " in float (each number and operation rounds to float, as the "
+                              "marcher computes it)");
+        }
+    }
+    // Emitted from the root, operands first, so each node keeps one parent and the root is last.
+    scene::Expression out;
+    if (count == 0) return out;
+    const auto emit = [&](const auto& self, int i) -> int {
+        const scene::ExprNode& n = e.nodes[i];
+        if (constant[i]) {
+            scene::ExprNode num;
+            num.kind = scene::ExprKind::Number;
+            num.number = std::abs(value[i]);
+            num.column = n.column, num.token_column = n.token_column;
+            out.nodes.push_back(num);
+            if (!std::signbit(value[i])) return int(out.nodes.size()) - 1;
+            scene::ExprNode neg = num;
+            neg.kind = scene::ExprKind::Negate, neg.number = 0.0f, neg.arity = 1;
+            neg.args = {int(out.nodes.size()) - 1, -1, -1};
+            out.nodes.push_back(neg);
+            return int(out.nodes.size()) - 1;
+        }
+        scene::ExprNode copy = n;
+        for (int k = 0; k < n.arity; ++k) copy.args[size_t(k)] = self(self, n.args[size_t(k)]);
+        out.nodes.push_back(copy);
+        return int(out.nodes.size()) - 1;
+    };
+    emit(emit, e.root());
+    return out;
+}
 
 LoweredExpr lower_expression(const scene::Expression& e, bool fold) {
     const int count = int(e.nodes.size());

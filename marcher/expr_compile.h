@@ -28,6 +28,14 @@ struct LoweredExpr {
     int stack_depth = 0;         // the deepest stack the code needs, <= kMaxExprStack
 };
 
+// The tree with every constant subtree replaced by its value in float, as the lowering
+// computes it (a Number, or Negate of one for a negative value), so that the Lipschitz
+// certifier, the lowering and the exporters all see the function the marcher evaluates:
+// folding in the reals could give other constants ((1e8 + 12 - 1e8) / 12 is 16 / 12 in
+// float). Refuses (std::invalid_argument, "column N: ...") a constant part that is infinite
+// or NaN in float. noise() of constants is not folded.
+scene::Expression fold_constants(const scene::Expression& e);
+
 // fold = false keeps every node as its own instruction (for tests of the folding).
 LoweredExpr lower_expression(const scene::Expression& e, bool fold = true);
 

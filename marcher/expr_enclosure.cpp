@@ -203,6 +203,10 @@ E length(const E* const* arg, int k) {
 }
 
 E noise(const E* const* arg) {
+    // The evaluator gives NaN where an argument reaches 2^31 (expr_code.h): no bound there.
+    for (int j = 0; j < 3; ++j)
+        if (!(arg[j]->value.lo > -2147483648.0 && arg[j]->value.hi < 2147483648.0))
+            return unbounded(Trouble::Jump);
     E r{{-kNoiseValueBound, kNoiseValueBound}, {}, umul(kNoiseLipschitz, jacobian_bound(arg, 3))};
     for (int c = 0; c < 3; ++c) {
         double col = 0;

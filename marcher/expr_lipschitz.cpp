@@ -52,11 +52,16 @@ std::string what(const scene::ExprNode& n, Trouble t) {
         name = "'^'";
     }
     if (t == Trouble::Jump) {
-        const char* where = n.function == Function::Mod     ? "a / b reaches an integer"
-                            : n.function == Function::Sign  ? "its argument reaches 0"
-                            : n.function == Function::Step  ? "x reaches the edge"
-                            : n.function == Function::Atan2 ? "(x, y) reaches the negative x axis"
-                                                            : "its argument reaches an integer";
+        if (n.kind == ExprKind::Call && n.function == Function::Noise)
+            return name + " is NaN where an argument reaches 2^31 in magnitude (its lattice "
+                          "index would not fit an int): scale its arguments down";
+        const char* where = n.function == Function::Mod    ? "a / b reaches an integer"
+                            : n.function == Function::Sign ? "its argument reaches 0"
+                            : n.function == Function::Step ? "x reaches the edge"
+                            : n.function == Function::Atan2
+                                ? "its first argument changes sign where the second "
+                                  "is negative (atan2's cut)"
+                                : "its argument reaches an integer";
         return name + " jumps: " + where + "; a function with a jump has no Lipschitz bound";
     }
     std::string why = "its value or derivative has no finite bound";

@@ -2,6 +2,7 @@
 
 #include "marcher/compile.h"
 #include "marcher/eval.h"
+#include "marcher/expr_eval.h"
 #include "marcher/frame.h"
 #include "marcher/node_transform.h"
 #include "marcher/sdf_procedural.h"
@@ -50,6 +51,8 @@ const char* to_string(WarningCode c) {
         return "empty-intersection";
     case WarningCode::NoLights:
         return "no-lights";
+    case WarningCode::BallCutsSurface:
+        return "ball-cuts-surface";
     default:
         return "nothing-hit";
     }
@@ -461,6 +464,41 @@ bool has_diffuse_leaf(const scene::Scene& s, const scene::Node& n, int material,
     return true;
 }
 
+// Function surfaces whose f is <= 0 or NaN on their ball's sphere, at 2562 points of a
+// Fibonacci lattice there (evenly spread), evaluated as the marcher does (expr_eval).
+void ball_warnings(const Analysis& a, Warnings& warn) {
+    const marcher::Program& prog = *a.prog;
+    size_t leaf = 0;
+    constexpr int kPoints = 2562;
+    for (int i = 0; i < prog.count; ++i) {
+        const marcher::Instr& in = prog.code[i];
+        if (!marcher::is_leaf(in.op)) continue;
+        const scene::Node* n = leaf < a.leaves.size() ? a.leaves[leaf] : nullptr;
+        ++leaf;
+        if (in.op != marcher::Op::Function || !n) continue;
+        const float r = in.param.x;
+        float worst = INFINITY;
+        bool nan = false;
+        glm::vec3 at(0.0f);
+        for (int k = 0; k < kPoints && !nan; ++k) {
+            const float z = 1.0f - 2.0f * (float(k) + 0.5f) / float(kPoints);
+            const float phi = 2.39996323f * float(k); // the golden angle
+            const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
+            const glm::vec3 q = r * glm::vec3(rho * std::cos(phi), rho * std::sin(phi), z);
+            const float f =
+                marcher::expr_eval(prog.expr, marcher::function_code(in), prog.noise, q);
+            nan = std::isnan(f);
+            if (nan || f < worst) worst = f, at = q;
+        }
+        if (!nan && worst > 0.0f) continue;
+        warn.add(WarningCode::BallCutsSurface, n->path,
+                 std::string(nan ? "f is NaN" : "f = " + num(worst)) + " at (" + num(at.x) + ", " +
+                     num(at.y) + ", " + num(at.z) + ") on the sphere of radius " + num(r) +
+                     " of its bound (local frame): the surface reaches past its ball, which "
+                     "clips it there (`marchlab sdfcheck --scene` checks it more closely)");
+    }
+}
+
 std::vector<SceneWarning> warnings_of(const scene::Scene& s, const Analysis& a,
                                       const CheckOptions& opt) {
     std::vector<SceneWarning> out;
@@ -483,6 +521,7 @@ std::vector<SceneWarning> warnings_of(const scene::Scene& s, const Analysis& a,
                          "silhouette");
     }
     surface_warnings(s, a, opt, warn);
+    ball_warnings(a, warn);
     if (!inside && a.report.probe_hits == 0)
         warn.add(WarningCode::NothingHit, "camera",
                  "none of the probe's " + std::to_string(a.report.probe_rays) +

@@ -37,6 +37,10 @@
 //   sub-pixel          a surface's bounding ball projects to under one pixel across
 //   empty-intersection an intersection whose children's bounding balls do not overlap
 //   no-lights          diffuse surfaces and no lights: only their ambient term shows
+//   ball-cuts-surface  a function surface's f is <= 0 (or NaN) somewhere on the sphere of its
+//                      bounding ball, of 2562 points sampled there: the surface reaches past the
+//                      ball, which clips it (a sample, not a proof; `marchlab sdfcheck --scene`
+//                      searches more closely)
 //   nothing-hit        none of the probe's rays hit: a grid of the image's pixel centres, and
 //                      for each bounded surface in view the pixel centre nearest its centre's
 //                      image (not given when the camera is inside a surface)
@@ -67,6 +71,7 @@ enum class WarningCode {
     EmptyIntersection,
     NoLights,
     NothingHit,
+    BallCutsSurface,
 };
 const char* to_string(WarningCode c); // "camera-inside", "tiny-fov", ... as listed above
 

@@ -3,6 +3,7 @@
 // and not through the expression language, rendered at the same view must give the same
 // hits. Also "lipschitz": "auto" (certified, reported, rendered) and its refusal.
 #include "marcher/compile.h"
+#include "marcher/eval.h"
 #include "marcher/preset.h"
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
@@ -133,4 +134,80 @@ TEST_CASE("a declared bound is reported as given", "[function]") {
     REQUIRE(report.functions.size() == 1);
     CHECK(!report.functions[0].certified);
     CHECK(report.functions[0].lipschitz == 1.0f);
+}
+
+namespace {
+
+// One function surface with its bound, compiled; the report in `r`.
+std::unique_ptr<marcher::Program> compile_function(const std::string& sdf,
+                                                   const std::string& lipschitz, double radius,
+                                                   marcher::CompileReport* r = nullptr) {
+    const std::string text =
+        test::scene_json(R"([{"type": "function", "material": "white", "lipschitz": )" + lipschitz +
+                         R"(, "bound": {"radius": )" + std::to_string(radius) + R"(}, "sdf": ")" +
+                         sdf + R"(", "transform": {"translate": [0, 0, -3]}}])");
+    return marcher::compile(scene::parse_scene(text, "t.json"), {}, r);
+}
+
+} // namespace
+
+TEST_CASE("the certificate is of the function the marcher evaluates: constants fold in float",
+          "[function]") {
+    // (1e8 + 12 - 1e8) / 12 is 1 in the reals but 16 / 12 in float, where 1e8 + 12 rounds to
+    // 1e8 + 16: the marched slope is 4/3, and so must the certified one be.
+    marcher::CompileReport r;
+    (void)compile_function("(length(x, y, z) - 1) * (1e8 + 12 - 1e8) / 12", "\"auto\"", 1.2, &r);
+    REQUIRE(r.functions.size() == 1);
+    CHECK(r.functions[0].lipschitz >= 16.0f / 12.0f);
+    CHECK(r.functions[0].lipschitz <= 16.0f / 12.0f * 1.001f);
+    // A constant that is infinite in float is refused, naming its column.
+    CHECK_THROWS_WITH(compile_function("length(x, y, z) - 1 + 0*(1e38*1e38)", "1", 1.2),
+                      Catch::Matchers::Contains("surfaces[0].sdf: column 26:") &&
+                          Catch::Matchers::Contains("infinite in float"));
+    // noise is NaN past 2^31: no certificate where its argument can get there.
+    CHECK_THROWS_WITH(
+        compile_function("noise(1e10*x, y, z) + length(x, y, z) - 0.5", "\"auto\"", 1.0),
+        Catch::Matchers::Contains("2^31"));
+}
+
+TEST_CASE("bounds whose f / L leaves float range are refused, declared or certified",
+          "[function]") {
+    // exp(100 x) has slope 100 e^100 ~ 3e45 on the unit ball: no float step can follow it.
+    CHECK_THROWS_WITH(compile_function("exp(100*x) + length(x, y, z) - 0.5", "\"auto\"", 1.0),
+                      Catch::Matchers::Contains("above 1e30"));
+    CHECK_THROWS_WITH(compile_function("length(x, y, z) - 0.5", "1e31", 1.0),
+                      Catch::Matchers::Contains("surfaces[0].lipschitz: 1e+31 is outside"));
+    CHECK_THROWS_WITH(compile_function("length(x, y, z) - 0.5", "1e-31", 1.0),
+                      Catch::Matchers::Contains("is outside [1e-30, 1e30]"));
+    // A constant function certifies 0; any L bounds it, and its 1 / L stays finite.
+    marcher::CompileReport r;
+    const auto p = compile_function("0.25", "\"auto\"", 1.0, &r);
+    REQUIRE(r.functions.size() == 1);
+    CHECK(std::isfinite(1.0f / r.functions[0].lipschitz));
+}
+
+TEST_CASE("identical expressions share their code: many copies fit the pool", "[function]") {
+    // The rounded box of scenes/README.md lowers to about 40 instructions: eight copies are
+    // past the pool's 256, but share one block.
+    const std::string box = "length(max(abs(x) - 0.4, 0), max(abs(y) - 0.3, 0), max(abs(z) - "
+                            "0.2, 0)) + min(max(abs(x) - 0.4, max(abs(y) - 0.3, abs(z) - 0.2)), 0) "
+                            "- 0.1";
+    std::string surfaces = "[";
+    for (int i = 0; i < 8; ++i)
+        surfaces += std::string(i ? ", " : "") +
+                    R"({"type": "function", "material": "white", "lipschitz": 2, "bound": )"
+                    R"({"radius": 0.65}, "sdf": ")" +
+                    box + R"(", "transform": {"translate": [)" + std::to_string(i) + ", 0, -4]}}";
+    const auto p = marcher::compile(scene::parse_scene(test::scene_json(surfaces + "]"), "t.json"));
+    int functions = 0;
+    for (int i = 0; i < p->count; ++i) {
+        if (p->code[i].op != marcher::Op::Function) continue;
+        ++functions;
+        CHECK(marcher::function_code(p->code[i]).begin == 0);
+    }
+    CHECK(functions == 8);
+    CHECK(p->expr_count < 64);
+    // Each copy still evaluates as the box at its own place: 0.1 outside its face.
+    CHECK_THAT(double(marcher::evaluate(*p, glm::vec3(5.5f, 0.0f, -4.0f)).d),
+               Catch::Matchers::WithinAbs(0.0, 1e-5)); // midway between boxes 5 and 6: 0.5 - 0.5
 }

@@ -486,3 +486,33 @@ TEST_CASE("a function surface's bound is reported as declared or as certified, a
                     std::get<scene::Csg>(s.surfaces[1].shape).children[0].shape)
                     .lipschitz);
 }
+
+TEST_CASE("a function surface whose ball cuts it is reported, and the references get its "
+          "constants as the marcher folds them",
+          "[check]") {
+    const auto with_radius = [](const char* radius) {
+        return scene::parse_scene(
+            test::scene_json(std::string(R"([{"type": "function", "material": "n", "lipschitz": 1,
+                 "bound": {"radius": )") +
+                             radius + R"(}, "sdf": "(length(x, y, z) - 1) * (1e8 + 12 - 1e8) / 12",
+                 "transform": {"translate": [0, 0, -4]}}])"),
+            "cut.json");
+    };
+    // The unit sphere in a ball of radius 0.8: f = (0.8 - 1) 16 / 12 on the ball's sphere.
+    const scene::Scene cut = with_radius("0.8");
+    const auto warnings = render::scene_warnings(cut, cut.image);
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].code == render::WarningCode::BallCutsSurface);
+    CHECK_THAT(warnings[0].message,
+               Catch::Matchers::StartsWith("cut.json: surfaces[0]: f = -0.2667 at ("));
+    CHECK(render::scene_warnings(with_radius("1.1"), cut.image).empty());
+
+    const scene::Scene resolved = render::with_certified_lipschitz(cut);
+    const auto& f = std::get<scene::FunctionSurface>(resolved.surfaces[0].shape);
+    // ((length - 1) * (1e8 + 12 - 1e8)) / 12: the constant subtree is one Number, 16 in float
+    // (1e8 + 12 rounds to 1e8 + 16); the 12 of the division stays its own.
+    bool found = false;
+    for (const auto& node : f.expression.nodes)
+        found = found || (node.kind == scene::ExprKind::Number && node.number == 16.0f);
+    CHECK(found);
+}
