@@ -27,10 +27,12 @@
 //    f <= 0 fails: "the ball cuts the surface (clipped)", naming the point. The least f / L
 //    found is reported as the margin (with a valid L the surface is at least that far
 //    inside the sphere).
-// 3. The marcher's value (f / L in the ball, max(|p| - R, f(q) / L) just outside, |p| - R
-//    beyond: marcher::evaluate on a Program compiled from the surface alone, in float)
-//    never exceeds the true distance to the surface: sdfcheck.h's check() on shell points,
-//    documented a bound, against ZeroSetDistance on the double f. The surface the marcher
+// 3. The marcher's value (marcher::evaluate on a Program compiled from the surface alone, in
+//    float; marcher/eval.h, Op::Function): with far = |p| - R and q = R p / |p|, f(p) / L in
+//    the ball, max(far, f(q) / L (1 - far / (0.1 R))) in the shell 0 < far <= 0.1 R (f(q) / L
+//    fades out, to 0 at 0.1 R), far beyond; it never exceeds the true distance to the
+//    surface: sdfcheck.h's check() on shell points, documented a bound, against
+//    ZeroSetDistance on the double f. The surface the marcher
 //    draws is the boundary of {f <= 0} clipped to the ball, the zero set of
 //    max(|p| - R, f(p)), so that is the function the truth is found on (it equals the zero
 //    set of f where the ball contains the surface). Shell points are kept by
