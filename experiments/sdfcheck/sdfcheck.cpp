@@ -71,6 +71,16 @@ Result check(const Case& c, const Options& o) {
     int ratio_over = 0;
     for (size_t i = 0; i < n; ++i) {
         const double s = truth[i], f = value[i];
+        if (!std::isfinite(f)) {
+            if (r.nonfinite++ == 0) r.nonfinite_point = pts[i], r.nonfinite_value = f;
+            continue;
+        }
+        if (c.false_hit_eps > 0.0 && std::abs(f) < c.false_hit_eps &&
+            std::abs(s) > 100.0 * c.false_hit_eps) {
+            ++r.false_hits;
+            if (std::abs(s) > r.false_hit_distance)
+                r.false_hit_distance = std::abs(s), r.false_hit_point = pts[i];
+        }
         const double den = std::max(std::abs(s), o.rel_floor);
         (s >= 0.0 ? r.outside : r.inside) += 1;
         const double over = s >= 0.0 ? f - s : s - f;
@@ -99,7 +109,7 @@ Result check(const Case& c, const Options& o) {
     }
     r.mean_ratio = n_out ? sum_out / n_out : std::nan("");
     r.mean_ratio_inside = n_in ? sum_in / n_in : std::nan("");
-    if (r.sign_errors > 0 || r.max_over_rel > o.rel_tol)
+    if (r.nonfinite > 0 || r.sign_errors > 0 || r.max_over_rel > o.rel_tol)
         r.verdict = Verdict::Violation;
     else if (r.max_err_rel <= o.rel_tol)
         r.verdict = Verdict::Exact;

@@ -110,8 +110,19 @@ struct Result {
     double ratio_p01 = 0.0, ratio_median = 0.0, ratio_p99 = 0.0, ratio_max = 0.0;
     // share of those points that over-estimate beyond the tolerance (as max_over_rel)
     double ratio_over_share = 0.0;
-    int sign_errors = 0;      // points where SDF and true disagree in sign beyond the tolerance
-    double truth_error = 0.0; // estimated absolute accuracy of the truth
+    int sign_errors = 0; // points where SDF and true disagree in sign beyond the tolerance
+    // Points where the SDF is NaN or +-inf: no bound, so a violation; left out of every
+    // statistic above (std::max would drop a NaN silently). The first such point, in sample
+    // order, and its value.
+    int nonfinite = 0;
+    glm::dvec3 nonfinite_point{0.0};
+    double nonfinite_value = 0.0;
+    // With Case::false_hit_eps > 0: points where |SDF| < that eps (the march stops there)
+    // although |true| > 100 eps, and the farthest of them from the surface.
+    int false_hits = 0;
+    glm::dvec3 false_hit_point{0.0};
+    double false_hit_distance = 0.0; // |true| there
+    double truth_error = 0.0;        // estimated absolute accuracy of the truth
     double seconds = 0.0;
     Verdict verdict = Verdict::Exact;
     bool documented_ok = true; // verdict consistent with the documented class
@@ -135,6 +146,10 @@ struct Case {
     // Points to sample, as a share of Options::samples: below 1 where each truth query is
     // costly (the Mandelbulb's fractal zero set).
     double sample_share = 1.0;
+    // The march's hit threshold, when > 0: a value below it far from the surface (|true| >
+    // 100 times it) is a false hit, counted in Result::false_hits (not a verdict: it
+    // under-estimates; function_check.h fails on it).
+    double false_hit_eps = 0.0;
 };
 
 // Samples one case and measures it (in parallel; identical for any thread count).
