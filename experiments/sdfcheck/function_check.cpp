@@ -6,6 +6,7 @@
 #include "experiments/sdfcheck/zero_set_distance.h"
 #include "marcher/compile.h"
 #include "marcher/eval.h"
+#include "marcher/preset.h"
 
 #include <tbb/parallel_for.h>
 
@@ -195,7 +196,8 @@ void check_containment(const FunctionCase& c, const DoubleExpression& f, const O
                        FunctionResult& r) {
     const double R = c.surface.bound_radius;
     const int n = std::max(o.samples, 1);
-    // The search minimises f, so it maximises -f; NaN counts as the worst (f > 0 fails).
+    // The search minimises f, so it maximises -f; NaN counts as the worst (it fails, as NaN,
+    // not as a cut: only f <= 0 cuts).
     const auto score = [&](dvec3 p) {
         const double v = f(p);
         return std::isnan(v) ? kInf : -v;
@@ -223,7 +225,8 @@ void check_containment(const FunctionCase& c, const DoubleExpression& f, const O
     r.sphere_samples = n;
     r.sphere_point = best.p;
     r.sphere_min = f(best.p);
-    r.clipped = !(r.sphere_min > 0.0);
+    r.sphere_nan = std::isnan(r.sphere_min);
+    r.clipped = r.sphere_min <= 0.0;
 }
 
 void check_distance(const FunctionCase& c, std::shared_ptr<const DoubleExpression> f,
@@ -246,6 +249,7 @@ void check_distance(const FunctionCase& c, std::shared_ptr<const DoubleExpressio
     d.lo = dvec3(-(R + o.shell)), d.hi = dvec3(R + o.shell);
     d.truth_error = std::nan("");
     d.sample_share = o.function_value_share;
+    d.false_hit_eps = double(marcher::precise_preset().march.eps);
     // The seeds need only cover the zero set, which lies in the ball.
     auto zs = std::make_shared<ZeroSetDistance>([drawn](vec3 p) { return to_float(drawn(p)); },
                                                 dvec3(-R), dvec3(R), h);
@@ -308,11 +312,33 @@ FunctionResult check_function(const FunctionCase& c, const Options& o) {
                          "bound below the sampled gradient: holes (sampled max |grad f| " +
                              fmt("%.6g at p = ", r.gradient_max) + fmt3(r.gradient_point) +
                              fmt(" > L = %.6g, %s)", r.lipschitz, from));
+    if (r.sphere_nan)
+        r.reasons.push_back("f is NaN at " + fmt3(r.sphere_point) +
+                            fmt(" on the ball's sphere |p| = R = %g", r.radius));
     if (r.clipped)
         r.reasons.push_back(
             "the ball cuts the surface (clipped): " + fmt("f = %.6g <= 0 at p = ", r.sphere_min) +
             fmt3(r.sphere_point) + fmt(" on |p| = R = %g", r.radius));
-    if (r.distance.failed)
+    if (!std::isfinite(r.lipschitz))
+        r.reasons.push_back(fmt("L = %g, %s, is not finite: f / L says nothing of the distance",
+                                r.lipschitz, from));
+    else if (!std::isfinite(r.slack))
+        r.reasons.push_back(fmt("the slack L / sampled max |grad f| = %g / %g is not finite: f "
+                                "is flat where sampled, so L bounds nothing that was measured",
+                                r.lipschitz, r.gradient_max));
+    const Result& v = r.distance;
+    if (v.nonfinite > 0)
+        r.reasons.push_back(fmt("value %s at ", std::isnan(v.nonfinite_value) ? "NaN" : "inf") +
+                            fmt3(v.nonfinite_point) +
+                            fmt(" (the marcher's value is not finite at %d of %d samples)",
+                                v.nonfinite, v.samples));
+    if (v.false_hits > 0)
+        r.reasons.push_back(
+            fmt("value below the hit threshold (eps = %g) at distance %.3g from the surface: "
+                "false hits (at p = ",
+                double(marcher::precise_preset().march.eps), v.false_hit_distance) +
+            fmt3(v.false_hit_point) + fmt(", %d of %d samples)", v.false_hits, v.samples));
+    if (v.sign_errors > 0 || v.max_over_rel > o.rel_tol)
         r.reasons.push_back(
             "over-estimates the distance to the surface: holes (max over-estimate " +
             fmt("%.3g, %.3g relative, at p = ", r.distance.max_over_abs, r.distance.max_over_rel) +

@@ -24,7 +24,9 @@
 //    error can only lower a secant slope.
 // 2. The ball contains the surface: f > 0 on its sphere |p| = R. Options::samples points
 //    uniform on the sphere, the 8 lowest polished by a compass search over the sphere; any
-//    f <= 0 fails: "the ball cuts the surface (clipped)", naming the point. The least f / L
+//    f <= 0 fails: "the ball cuts the surface (clipped)", naming the point; a NaN f fails as
+//    "f is NaN at (point) on the ball's sphere" (not a cut: NaN compares false with 0, and the
+//    search takes it for the lowest value). The least f / L
 //    found is reported as the margin (with a valid L the surface is at least that far
 //    inside the sphere).
 // 3. The marcher's value (marcher::evaluate on a Program compiled from the surface alone, in
@@ -39,7 +41,14 @@
 //    |max(|p| - R, f)| / max(L, 1) <= Options::shell, which every point of the true shell
 //    passes where L is valid; Options::function_value_share of Options::samples of them, as
 //    the numeric truth is the costly part. Its seeds lie on a grid of spacing
-//    R / Options::function_grid.
+//    R / Options::function_grid. Besides an over-estimate ("over-estimates the distance to
+//    the surface: holes"), the row fails on a value that is NaN or inf at a sample ("value
+//    NaN (or inf) at (point)"; such points are left out of its statistics) and on false
+//    hits: |value| below the precise preset's hit threshold eps (marcher/preset.h) where the
+//    true distance exceeds 100 eps, for the march stops there as on the surface ("value
+//    below the hit threshold (eps) at distance D from the surface: false hits"; a huge
+//    declared L does this, its f / L ~ 0 all over the ball). An L or a slack L / sampled
+//    maximum that is not finite fails as well.
 //
 // A surface fails when any of the three does; FunctionResult::reasons says which.
 #pragma once
@@ -87,7 +96,8 @@ struct FunctionResult {
     int sphere_samples = 0;
     double sphere_min = 0.0; // the least f found on |p| = R
     glm::dvec3 sphere_point{0.0};
-    bool clipped = false;
+    bool clipped = false;    // f <= 0 found on the sphere
+    bool sphere_nan = false; // f NaN found there (sphere_point): not a cut, and no surface
     // 3. the marcher's value against the true distance (sdfcheck.h's row)
     Result distance;
     std::vector<std::string> reasons; // why it fails; empty when it passes

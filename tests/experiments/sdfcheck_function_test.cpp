@@ -6,9 +6,12 @@
 // `marchlab sdfcheck --scene` end to end.
 #include "experiments/sdfcheck/catalogue.h"
 #include "experiments/sdfcheck/double_expression.h"
+#include "experiments/sdfcheck/format.h"
 #include "experiments/sdfcheck/function_check.h"
 #include "experiments/sdfcheck/report.h"
+#include "experiments/sdfcheck/sdfcheck.h"
 #include "marcher/noise.h"
+#include "marcher/preset.h"
 #include "scenes/expression_parser.h"
 #include "scenes/loader.h"
 #include "tests/support/run_command.h"
@@ -442,4 +445,107 @@ TEST_CASE("sdfcheck --scene fails on a bound below the gradient and on a scene w
     CAPTURE(none.output);
     CHECK(none.status == 1);
     CHECK_THAT(none.output, Contains("scenes/spheres.json: no function surface in it"));
+}
+
+TEST_CASE("a marched value that is not finite fails its row, naming the point", "[sdfcheck]") {
+    // check() alone: NaN for x > 0, inf for x < -0.4, else the exact distance to a sphere.
+    sdfcheck::Case c;
+    c.name = "nan sphere";
+    c.documented = sdfcheck::Claim::Bound;
+    c.sdf = [](glm::vec3 p) {
+        if (p.x > 0.0f) return std::nanf("");
+        if (p.x < -0.4f) return HUGE_VALF;
+        return glm::length(p) - 0.5f;
+    };
+    c.truth = [](dvec3 p) { return glm::length(p) - 0.5; };
+    sdfcheck::Options o = small_options();
+    const sdfcheck::Result row = sdfcheck::check(c, o);
+    CAPTURE(row.nonfinite, row.samples, row.max_over_abs, row.mean_ratio);
+    CHECK(row.nonfinite > row.samples / 3);
+    CHECK(row.nonfinite < row.samples);
+    CHECK(row.verdict == sdfcheck::Verdict::Violation);
+    CHECK(row.failed);
+    CHECK_FALSE(std::isfinite(row.nonfinite_value));
+    CHECK((row.nonfinite_point.x > 0.0 || row.nonfinite_point.x < -0.4));
+    // The statistics are those of the finite points: no NaN leaks into them.
+    CHECK(std::isfinite(row.max_over_abs));
+    CHECK(std::isfinite(row.mean_ratio));
+    CHECK(row.max_over_rel <= 1e-5);
+
+    // A function surface whose float constant folding overflows: 1e38 * 1e38 = inf in float,
+    // 0 * inf = NaN, so the marcher's value is NaN all over the ball (the double f is fine,
+    // which is why the slope and the sphere pass).
+    const auto r = check_one("length(x, y, z) - 1 + 0*(1e38*1e38)", "\"auto\"", 1.2);
+    CAPTURE(r.reasons, r.distance.nonfinite, r.distance.samples);
+    CHECK(r.failed);
+    CHECK(r.distance.failed);
+    CHECK(r.distance.nonfinite > 0);
+    CHECK(std::isnan(r.distance.nonfinite_value));
+    CHECK(glm::length(r.distance.nonfinite_point) <= 1.2 * 1.1 + 1e-6);
+    const std::string named = "value NaN at " + sdfcheck::fmt3(r.distance.nonfinite_point);
+    CHECK(std::any_of(r.reasons.begin(), r.reasons.end(),
+                      [&](const std::string& s) { return contains(s, named); }));
+    // Not an over-estimate: no such reason.
+    CHECK_FALSE(std::any_of(r.reasons.begin(), r.reasons.end(),
+                            [](const std::string& s) { return contains(s, "over-estimates"); }));
+}
+
+TEST_CASE("a value below the hit threshold far from the surface fails with false hits",
+          "[sdfcheck]") {
+    // L = 1e20 is a valid bound (slack 1e20), but f / L ~ 1e-20 over the whole ball: the march
+    // stops on the first point of the ball it reaches.
+    const auto r = check_one("length(x, y, z) - 0.5", "1e20", 1.0);
+    CAPTURE(r.reasons, r.distance.false_hits, r.distance.false_hit_distance, r.slack);
+    CHECK_FALSE(r.gradient_failed);
+    CHECK_FALSE(r.clipped);
+    CHECK(r.failed);
+    CHECK(r.distance.false_hits > 0);
+    const double eps = double(marcher::precise_preset().march.eps);
+    CHECK(r.distance.false_hit_distance > 100.0 * eps);
+    // The farthest false hit is the centre's neighbourhood or the ball's rim: at least 0.2
+    // from the sphere of radius 0.5 for a few hundred samples in the shell of 0.25.
+    CHECK(r.distance.false_hit_distance > 0.2);
+    CHECK(std::abs(glm::length(r.distance.false_hit_point) - 0.5) ==
+          Approx(r.distance.false_hit_distance).margin(1e-3));
+    REQUIRE(r.reasons.size() == 1);
+    CHECK_THAT(r.reasons[0], Contains(sdfcheck::fmt(
+                                 "value below the hit threshold (eps = %g) at distance ", eps)));
+    CHECK_THAT(r.reasons[0], Contains("from the surface: false hits (at p = " +
+                                      sdfcheck::fmt3(r.distance.false_hit_point)));
+
+    // The exact bound has none: its value is below eps only within eps of the surface.
+    const auto exact = check_one("length(x, y, z) - 0.5", "1", 1.0);
+    CHECK(exact.distance.false_hits == 0);
+    CHECK_FALSE(exact.failed);
+}
+
+TEST_CASE("an L or a slack that is not finite fails", "[sdfcheck]") {
+    // A constant f: no slope at all, so the slack L / 0 is infinite (and the ball's sphere,
+    // f = -1, is the surface: clipped).
+    const auto flat = check_one("0*x - 1", "1", 1.0);
+    CAPTURE(flat.reasons, flat.slack, flat.gradient_max);
+    CHECK(flat.gradient_max == 0.0);
+    CHECK(std::isinf(flat.slack));
+    CHECK(flat.failed);
+    CHECK(std::any_of(flat.reasons.begin(), flat.reasons.end(), [](const std::string& s) {
+        return contains(s, "the slack L / sampled max |grad f| = 1 / 0 is not finite");
+    }));
+}
+
+TEST_CASE("a NaN f on the ball's sphere fails as NaN, not as a cut", "[sdfcheck]") {
+    // NaN where |p| > 0.99 (a negative base to a fractional power), so on all of |p| = R = 1.
+    const auto r =
+        check_one("length(x, y, z) - 0.5 + 0*pow(0.99 - length(x, y, z), 0.5)", "1", 1.0);
+    CAPTURE(r.reasons, r.sphere_min);
+    CHECK(r.failed);
+    CHECK(r.sphere_nan);
+    CHECK_FALSE(r.clipped);
+    CHECK(std::isnan(r.sphere_min));
+    CHECK(glm::length(r.sphere_point) == Approx(1.0).epsilon(1e-6));
+    const std::string named =
+        "f is NaN at " + sdfcheck::fmt3(r.sphere_point) + " on the ball's sphere";
+    CHECK(std::any_of(r.reasons.begin(), r.reasons.end(),
+                      [&](const std::string& s) { return contains(s, named); }));
+    CHECK_FALSE(std::any_of(r.reasons.begin(), r.reasons.end(),
+                            [](const std::string& s) { return contains(s, "cuts the surface"); }));
 }
