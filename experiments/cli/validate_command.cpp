@@ -65,7 +65,7 @@ std::string who_can_judge(const validate::Support& support, const std::string& r
     std::vector<std::string> able;
     for (const auto& name : validate::reference_names())
         if (name != refused && !support.refusal(name)) able.push_back(name);
-    if (able.empty()) return "; no reference can judge it (the marcher alone renders it)";
+    if (able.empty()) return "; no reference can judge it";
     if (able.size() == 1)
         return "; --references " + able[0] + " can judge it (" + support.method(able[0]) + ")";
     std::vector<std::string> each;

@@ -398,7 +398,9 @@ TEST_CASE("povray function surfaces stay within max_gradient 1 when L bounds the
     if (!have_povray()) return;
     // The displaced sphere's f has gradients up to 1 + 0.6 (L = 1.6, a true bound): its leaf
     // function, f / L inside the ball (R = 1.1), at random points there along a difference
-    // gradient. (Beyond it the value is |p| - R or max(|p| - R, f(q) / L), of gradient 1.)
+    // gradient. (Beyond it the value is |p| - R, or in the shell max(|p| - R, f(q) / L (1 -
+    // (|p| - R) / 0.1 R)), which may be steeper but stays below the distance to the surface,
+    // all that POV-Ray's interval test needs: isosurface_writer.h.)
     const std::string s =
         sdl(function("length(x, y, z) - 1 + 0.05*sin(12*x)*sin(12*y)*sin(12*z)", "1.6", 1.1));
     const size_t at = s.find("#declare ML_Surface0");
