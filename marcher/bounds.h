@@ -5,11 +5,11 @@
 // ball that contains the solid. So do the displaced spheres (far from their shell they return
 // the distance to a ball of radius radius + reach) and the Mandelbulb (outside the ball of
 // radius r_set + 1/2 it returns the distance to the set's ball), and function surfaces (outside
-// their declared ball, at least the distance to it: eval.h's Op::Function). Hard CSG keeps it: a union's
-// value is <= delta only where a child's is, an intersection's or difference's only where the
-// first child's is. A smooth union of n children (a fold of n - 1 blends) lies at most (n - 1) k/4
-// below their min, so their balls grow by that; smooth intersection and difference lie above their
-// hard versions.
+// their declared ball, at least the distance to it: eval.h's Op::Function). Hard CSG keeps it: a
+// union's value is <= delta only where a child's is, an intersection's or difference's only where
+// the first child's is. A smooth union of n children (a fold of n - 1 blends) lies at most (n - 1)
+// k/4 below their min, so their balls grow by that; smooth intersection and difference lie above
+// their hard versions.
 #pragma once
 
 #include "marcher/node_transform.h"

@@ -472,10 +472,10 @@ TEST_CASE("a marched value that is not finite fails its row, naming the point", 
     CHECK(std::isfinite(row.mean_ratio));
     CHECK(row.max_over_rel <= 1e-5);
 
-    // A function surface whose float constant folding overflows: 1e38 * 1e38 = inf in float,
-    // 0 * inf = NaN, so the marcher's value is NaN all over the ball (the double f is fine,
-    // which is why the slope and the sphere pass).
-    const auto r = check_one("length(x, y, z) - 1 + 0*(1e38*1e38)", "\"auto\"", 1.2);
+    // A function surface whose value is NaN on part of its ball.
+    // NaN where x >= 0.2 (0 / 0), a number elsewhere. (A constant that folds to inf or NaN is
+    // refused by the compiler before sdfcheck sees it.)
+    const auto r = check_one("length(x, y, z) - 1 + 0 / (1 - step(0.2, x))", "1", 1.2);
     CAPTURE(r.reasons, r.distance.nonfinite, r.distance.samples);
     CHECK(r.failed);
     CHECK(r.distance.failed);
@@ -485,9 +485,8 @@ TEST_CASE("a marched value that is not finite fails its row, naming the point", 
     const std::string named = "value NaN at " + sdfcheck::fmt3(r.distance.nonfinite_point);
     CHECK(std::any_of(r.reasons.begin(), r.reasons.end(),
                       [&](const std::string& s) { return contains(s, named); }));
-    // Not an over-estimate: no such reason.
-    CHECK_FALSE(std::any_of(r.reasons.begin(), r.reasons.end(),
-                            [](const std::string& s) { return contains(s, "over-estimates"); }));
+    // (Where f is NaN the zero set ends, so the finite values beside it may over-estimate the
+    // distance to what is left: that reason may come too.)
 }
 
 TEST_CASE("a value below the hit threshold far from the surface fails with false hits",
