@@ -164,13 +164,37 @@ private:
 
 void build_regions(const scene::Scene& scene, RayRegions& out) {
     out.count = 0;
+    {
+        RegionEmitter emit(out);
+        bool fits = true;
+        for (size_t i = 0; i < scene.surfaces.size() && fits; ++i)
+            fits = emit.node(scene.surfaces[i], Xf{}, 0.0f) &&
+                   (i == 0 || emit.combine(RegionOp::Union));
+        if (fits) return;
+    }
+    // Too many for the program: one box around the bounded surfaces' balls (ray_clip.h), and
+    // each unbounded surface's own region.
+    out.count = 0;
     RegionEmitter emit(out);
-    for (size_t i = 0; i < scene.surfaces.size(); ++i) {
-        if (!emit.node(scene.surfaces[i], Xf{}, 0.0f) ||
-            (i > 0 && !emit.combine(RegionOp::Union))) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    int parts = 0;
+    for (const auto& n : scene.surfaces) {
+        if (const auto b = bounding_ball(n, Xf{})) {
+            lo = glm::min(lo, b->c - b->r), hi = glm::max(hi, b->c + b->r);
+            continue;
+        }
+        if (!emit.node(n, Xf{}, 0.0f) || (parts++ > 0 && !emit.combine(RegionOp::Union))) {
             out.count = 0;
             return;
         }
+    }
+    if (lo.x <= hi.x) {
+        if (out.count >= kMaxRegions - 1) {
+            out.count = 0;
+            return;
+        }
+        out.code[out.count++] = RegionInstr{RegionOp::Box, glm::vec4(lo, 0.0f), hi, 0.0f};
+        if (parts > 0) out.code[out.count++] = RegionInstr{RegionOp::Union, {}, {}, 0.0f};
     }
 }
 

@@ -6,7 +6,10 @@
 // The regions are a small postfix program over the top-level surfaces (bounds.h builds it):
 // each leaf's bounding ball, or its own half-space (plane) or cylinder (infinite cylinder);
 // unions and intersections combine the rays' intervals as hulls (a superset, so safe);
-// a difference is bounded by its first operand. A region inflated by delta holds every
+// a difference is bounded by its first operand. Where that program would pass kMaxRegions,
+// the regions are instead one box around every bounded top-level surface's ball, joined with
+// the unbounded surfaces' own regions: coarser, but a ray that misses the box's surfaces still
+// ends where it leaves the box. A region inflated by delta holds every
 // point where the surface's distance is <= delta, so with delta >= eps every point the march
 // could accept as a hit lies inside.
 #pragma once
@@ -20,6 +23,7 @@ enum class RegionOp : unsigned char {
     Ball,      // a = centre xyz, radius
     HalfSpace, // a = m xyz, rhs: m . p <= rhs
     Cylinder,  // a = point on the axis xyz, radius; axis = unit direction
+    Box,       // a = lower corner xyz; axis = upper corner (the fallback below)
     Union,
     Intersection,
 };
@@ -68,6 +72,22 @@ MARCH_HD inline Interval region_leaf(const RegionInstr& in, float grow, const Ra
         // slack for float rounding, relative to the lengths involved
         const float r = in.a.w + grow;
         return within_radius(w, ray.dir, r + 1e-5f * (r + glm::length(w)));
+    }
+    if (in.op == RegionOp::Box) { // slabs, grown by `grow` and the rounding slack
+        const glm::vec3 lo = a - grow, hi = in.axis + grow;
+        const float slack = 1e-5f * (glm::length(hi - lo) + glm::length(ray.origin - lo));
+        Interval t{-kUnbounded, kUnbounded};
+        for (int k = 0; k < 3; ++k) {
+            const float o = ray.origin[k], d = ray.dir[k];
+            const float l = lo[k] - slack, h = hi[k] + slack;
+            if (glm::abs(d) < 1e-12f) {
+                if (o < l || o > h) return {1.0f, 0.0f};
+                continue;
+            }
+            const float t0 = (l - o) / d, t1 = (h - o) / d;
+            t.lo = glm::max(t.lo, glm::min(t0, t1)), t.hi = glm::min(t.hi, glm::max(t0, t1));
+        }
+        return t;
     }
     if (in.op == RegionOp::Cylinder) {
         const glm::vec3 w = ray.origin - a;

@@ -364,7 +364,7 @@ TEST_CASE("regions hold every near-surface point of mixed scenes", "[bounds][cli
     CHECK(m.shell > 200);
 }
 
-TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]") {
+TEST_CASE("regions fall back to a box around the surfaces when they overflow", "[bounds][clip]") {
     const glm::vec3 away(0, 1, 0); // from the origin straight up: far from every sphere
     // n top-level spheres need n leaves and n - 1 unions: 32 fit in kMaxRegions = 64, 33 not.
     REQUIRE(marcher::kMaxRegions == 64);
@@ -378,16 +378,17 @@ TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]
                          20000);
     }
     {
+        // 33: one box around every sphere's ball instead (ray_clip.h), which still holds every
+        // point within eps of a surface, the 33rd sphere's included.
         const scene::Scene s = parse(row_of_spheres(33));
         const marcher::RayRegions r = regions_of(s);
-        CHECK(r.count == 0); // not the first 64 instructions: the 33rd sphere would be lost
-        const marcher::Interval iv = interval(r, 0.0f, glm::vec3(0.0f), away);
-        CHECK(iv.lo == 0.0f);
-        CHECK(iv.hi >= 1e29f);
-        // the rays that reach the last sphere are marched (whole): it is hit where it stands
+        REQUIRE(r.count == 1);
+        CHECK(r.code[0].op == marcher::RegionOp::Box);
+        CHECK(empty(interval(r, 0.0f, glm::vec3(0.0f), away)));
+        check_membership(s, glm::vec3(-3.2f, -0.2f, -3.2f), glm::vec3(3.6f, 0.2f, -2.8f), 11,
+                         20000);
         const auto prog = marcher::compile(s);
-        CHECK(prog->regions.count == 0);
-        CHECK_FALSE(prog->options.clip); // the Program says it was not clipped
+        CHECK(prog->options.clip);
         marcher::MarchParams mp = marcher::precise_preset().march;
         const marcher::Hit h =
             marcher::march(*prog, mp, marcher::Ray{glm::vec3(3.4f, 0, 0), glm::vec3(0, 0, -1)});
@@ -408,9 +409,10 @@ TEST_CASE("regions fall back to no clipping when they overflow", "[bounds][clip]
     {
         const scene::Scene s = parse(nested_unions(16));
         const marcher::RayRegions r = regions_of(s);
-        CHECK(r.count == 0);
-        const marcher::Interval iv = interval(r, 0.0f, glm::vec3(0.0f), away);
-        CHECK(iv.lo == 0.0f);
-        CHECK(iv.hi >= 1e29f);
+        REQUIRE(r.count == 1);
+        CHECK(r.code[0].op == marcher::RegionOp::Box);
+        CHECK(empty(interval(r, 0.0f, glm::vec3(0.0f), away)));
+        check_membership(s, glm::vec3(-0.2f, -0.2f, -3.2f), glm::vec3(4.2f, 0.2f, -2.8f), 12,
+                         20000);
     }
 }

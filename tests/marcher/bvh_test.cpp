@@ -183,6 +183,10 @@ TEST_CASE("images with the hierarchy equal the fold's, every plane", "[bvh][rend
     const auto flat = marcher::compile(s, {.bounds = true, .bvh = false, .clip = true});
     REQUIRE(tree->options.bvh);
     REQUIRE_FALSE(flat->options.bvh);
+    // Too many surfaces for the region program: clipped by the box fallback (ray_clip.h), a
+    // box and the plane and cylinder's own regions.
+    REQUIRE(tree->options.clip);
+    REQUIRE(tree->regions.count == 5);
     const marcher::MarchParams mp = marcher::precise_preset().march;
     const auto render = [&](const marcher::Program& prog) {
         image::AovImage img(s.image.width, s.image.height, true);
