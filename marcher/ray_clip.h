@@ -65,7 +65,7 @@ MARCH_HD inline Interval within_radius(glm::vec3 w, glm::vec3 u, float r) {
     return {mid - half, mid + half};
 }
 
-MARCH_HD inline Interval region_leaf(const RegionInstr& in, float grow, const Ray& ray) {
+MARCH_HD MARCH_INLINE Interval region_leaf(const RegionInstr& in, float grow, const Ray& ray) {
     const glm::vec3 a(in.a);
     if (in.op == RegionOp::Ball) {
         const glm::vec3 w = ray.origin - a;
