@@ -325,7 +325,7 @@ private:
     CompiledProgram& prog_;
     std::vector<Instr>& code_;
     std::map<std::string, ExprCode> shared_code_; // by the folded expression's text
-    bool in_bvh_ = false; // emitting an operand's block of a BvhUnion
+    bool in_bvh_ = false;                         // emitting an operand's block of a BvhUnion
     bool bvh_ = false;
     const std::string& source_;
     bool bounds_;
