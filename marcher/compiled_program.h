@@ -2,7 +2,10 @@
 // base) is the view every evaluator reads; this keeps the arrays that view points into, and
 // re-points it whenever they move, so a CompiledProgram copies (deeply: tests alter copies)
 // and a Program taken from it stays valid while it lives. Host only; the CUDA backend copies
-// the arrays to the device and gives the kernel a Program pointing there.
+// the arrays to the device and gives the kernel a Program pointing there. Own one through
+// unique_ptr<CompiledProgram>, never unique_ptr<Program>: Program has no virtual destructor
+// (it is copied to the device byte for byte), so deleting through it leaks the arrays (the
+// sanitizer build reports it).
 #pragma once
 
 #include "marcher/program.h"

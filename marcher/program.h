@@ -1,10 +1,11 @@
 // The compiled scene: flat plain data that the CPU renderer and the CUDA kernels evaluate
 // with the same code. No virtual calls, no std:: containers: a Program is a small header of
-// counts and pointers to its arrays (instructions, materials, lights, expression code), which
-// live where the renderer reads them: on the host in a CompiledProgram (compiled_program.h,
-// which compile() returns), on the device in global memory, the header itself in constant
-// memory (cuda/render_cuda.cu). Nothing is sized in advance: a scene's arrays are as long as
-// the scene needs, limited only by memory (compile.h says how that is checked).
+// counts and pointers to its arrays (instructions, materials, lights, expression code, the
+// unions' hierarchies), which live where the renderer reads them: on the host in a
+// CompiledProgram (compiled_program.h, which compile() returns), on the device in global
+// memory, the header itself in constant memory (cuda/render_cuda.cu). Nothing is sized in
+// advance: a scene's arrays are as long as the scene needs, limited only by memory (compile.h
+// says how that is checked).
 //
 // The SDF is a postfix program. Leaves push (distance, leaf index); combinators pop two and
 // push one. An n-ary CSG node of the scene file is emitted as a left fold of binary ops
@@ -100,10 +101,10 @@ inline constexpr int kMaxStack = 32;
 inline constexpr int kMaxExprPool = 1 << 24;
 
 struct Program {
-    // What compile() built into this, which may be less than it was asked for: bounds is
-    // false where the guards would have overflowed the capacities and were left out; clip is
-    // false where the regions overflowed theirs or no surface is bounded (no region, so every
-    // ray is marched from t = 0).
+    // What compile() built into this, which may be less than it was asked for: bvh is false
+    // where no union had enough operands for a hierarchy; clip is false where even the
+    // regions' fallback overflowed or no surface is bounded (no region, so every ray is
+    // marched from t = 0).
     CompileOptions options;
 
     int count = 0;         // instructions

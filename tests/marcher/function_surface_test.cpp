@@ -139,9 +139,10 @@ TEST_CASE("a declared bound is reported as given", "[function]") {
 namespace {
 
 // One function surface with its bound, compiled; the report in `r`.
-std::unique_ptr<marcher::Program> compile_function(const std::string& sdf,
-                                                   const std::string& lipschitz, double radius,
-                                                   marcher::CompileReport* r = nullptr) {
+std::unique_ptr<marcher::CompiledProgram> compile_function(const std::string& sdf,
+                                                           const std::string& lipschitz,
+                                                           double radius,
+                                                           marcher::CompileReport* r = nullptr) {
     const std::string text =
         test::scene_json(R"([{"type": "function", "material": "white", "lipschitz": )" + lipschitz +
                          R"(, "bound": {"radius": )" + std::to_string(radius) + R"(}, "sdf": ")" +
