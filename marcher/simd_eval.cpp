@@ -15,64 +15,11 @@
 
 #include <hwy/highway.h>
 
+#include "marcher/simd_ops.h" // per target: the types, S(), gmin, gmax, gabs, len3, dot3
+
 HWY_BEFORE_NAMESPACE();
 namespace marcher {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-using VF = hn::Vec<DF>;
-using VI = hn::Vec<DI>;
-using MF = decltype(hn::MaskFromVec(hn::Zero(DF())));
-
-HWY_INLINE VF S(float x) {
-    return hn::Set(DF(), x);
-}
-
-// glm::min(a, b) = b < a ? b : a and glm::max(a, b) = a < b ? b : a. x86's minps(x, y) is
-// x < y ? x : y (the second operand on a NaN or a tie), Highway's Min there: so Min(b, a) is
-// glm::min(a, b) exactly, NaN and signed zeros included. Elsewhere the select itself.
-HWY_INLINE VF gmin(VF a, VF b) {
-#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR
-    return hn::Min(b, a);
-#else
-    return hn::IfThenElse(b < a, b, a);
-#endif
-}
-HWY_INLINE VF gmax(VF a, VF b) {
-#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR
-    return hn::Max(b, a);
-#else
-    return hn::IfThenElse(a < b, b, a);
-#endif
-}
-// glm's abs, x >= 0 ? x : -x: keeps -0 (and a NaN's sign), which Highway's Abs (the sign bit
-// cleared) would not, and 1 / abs(-0) or max(abs(-0), 0) would show it.
-HWY_INLINE VF gabs(VF x) {
-    return hn::IfThenElse(x >= hn::Zero(DF()), x, hn::Neg(x));
-}
-HWY_INLINE VF gclamp(VF x, float lo, float hi) {
-    return gmin(gmax(x, S(lo)), S(hi));
-}
-
-struct P3 {
-    VF x, y, z;
-};
-
-// glm's dot and length sum left to right: (x*x + y*y) + z*z.
-HWY_INLINE VF len2(VF x, VF y) {
-    return hn::Sqrt(x * x + y * y);
-}
-HWY_INLINE VF len3(VF x, VF y, VF z) {
-    return hn::Sqrt((x * x + y * y) + z * z);
-}
-HWY_INLINE VF dot3(P3 p, glm::vec3 n) {
-    return (p.x * S(n.x) + p.y * S(n.y)) + p.z * S(n.z);
-}
-HWY_INLINE P3 sub3(P3 p, glm::vec3 a) {
-    return {p.x - S(a.x), p.y - S(a.y), p.z - S(a.z)};
-}
 
 // sdf.h's udSegment (2D and 3D).
 HWY_INLINE VF ud_segment2(VF px, VF py, glm::vec2 a, glm::vec2 b) {
