@@ -21,7 +21,8 @@ else()
   find_package(hwy 1.0 CONFIG REQUIRED)
 endif()
 if(hwy_FOUND)
-  target_sources(marchlab_marcher PRIVATE simd_eval.cpp)
+  target_sources(marchlab_marcher PRIVATE simd_eval.cpp simd_march.cpp)
+  target_compile_definitions(marchlab_marcher PRIVATE MARCHLAB_HAVE_HIGHWAY=1)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     # The sanitizer build (clang, ASan + UBSan) took 2.5 minutes for this file with all four
     # targets: it keeps the best and the scalar one; the Release build tests all four.
@@ -29,7 +30,7 @@ if(hwy_FOUND)
     if(MARCHLAB_SANITIZE)
       set(disabled "HWY_SSSE3|HWY_SSE4|HWY_AVX2")
     endif()
-    set_source_files_properties(simd_eval.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64"
+    set_source_files_properties(simd_eval.cpp simd_march.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64"
                                 COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${disabled})")
   endif()
   target_link_libraries(marchlab_marcher PRIVATE hwy::hwy)

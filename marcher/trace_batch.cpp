@@ -2,6 +2,9 @@
 
 #include "marcher/eval_batch_gradient.h"
 #include "marcher/simd_eval.h"
+#if MARCHLAB_HAVE_HIGHWAY
+#include "marcher/simd_march.h"
+#endif
 
 #include <vector>
 
@@ -82,6 +85,39 @@ void march_all(const Program& prog, bool simd, const MarchParams& mp, const Ray*
         refill();
     }
 }
+
+#if MARCHLAB_HAVE_HIGHWAY
+// Phase 1 with the march state in SIMD lanes (simd_march.h), for the point tracers: the same
+// steps as march_all's, bit for bit.
+void march_lanes(const Program& prog, bool simd, const MarchParams& mp, const Ray* rays, int n,
+                 Trace* out, Hit* hits) {
+    MarchLanes lanes;
+    PointBatch pts;
+    float d[kBatch] = {}; // read a vector at a time: the lanes past `active` are loaded, unused
+    int leaf[kBatch] = {}, visits[kBatch];
+    int next = 0;
+    auto refill = [&] {
+        for (; lanes.active < kBatch && next < n; ++next) {
+            out[next] = Trace{};
+            const MarchState start(prog, mp, rays[next]);
+            if (start.running(mp)) lanes.push(next, rays[next], start); // else no step
+        }
+    };
+    refill();
+    while (lanes.active > 0) {
+        simd_march_points(lanes, pts);
+        if (simd) {
+            simd_evaluate_batch(prog, pts, lanes.active, d, leaf);
+        } else {
+            for (int i = 0; i < lanes.active; ++i) visits[i] = 0;
+            evaluate_batch(prog, pts, lanes.active, d, leaf, visits);
+            for (int i = 0; i < lanes.active; ++i) out[lanes.ray[i]].bvh_visits += visits[i];
+        }
+        simd_march_step(prog, mp, lanes, d, leaf, out, hits);
+        refill();
+    }
+}
+#endif
 
 // Phase 2: every hit's surface point as trace() resolves it (refined, AD normal), with the
 // refiners of up to kBatch hits advanced together: one batched gradient evaluation a round
@@ -170,7 +206,12 @@ void trace_batch(const Program& prog, const MarchParams& mp, const Ray* rays, in
     thread_local std::vector<Hit> hits;
     hits.resize(size_t(n));
     const bool simd = simd_enabled() && simd_covers(prog);
-    march_all(prog, simd, mp, rays, n, out, hits.data());
+#if MARCHLAB_HAVE_HIGHWAY
+    if (simd_enabled() && simd_march_covers(prog, mp))
+        march_lanes(prog, simd, mp, rays, n, out, hits.data());
+    else
+#endif
+        march_all(prog, simd, mp, rays, n, out, hits.data());
     central_normals(prog, simd, mp, rays, resolve_all(prog, mp, rays, n, hits.data(), out), out);
     for (int i = 0; i < n; ++i) shade_trace(prog, rays[i], out[i]);
 }

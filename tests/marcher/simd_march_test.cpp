@@ -1,0 +1,190 @@
+// marcher/simd_march.h: the march state in SIMD lanes takes march()'s steps bit for bit, for
+// every point tracer and the march parameters that change a step, on every Highway target
+// this CPU runs, with lanes retired and refilled at different times (camera rays that hit, miss
+// or run out of steps, and random rays from inside and outside the surfaces).
+#include "marcher/march.h"
+#include "marcher/preset.h"
+#include "marcher/render_cpu.h"
+#include "marcher/simd_eval.h"
+#include "marcher/simd_march.h"
+#include "scenes/loader.h"
+#include "tests/support/scene_text.h"
+#include "tests/support/test_paths.h"
+
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct TargetGuard {
+    ~TargetGuard() { marcher::simd_force_target(""); }
+};
+
+bool same(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
+
+// The rays of a 24x16 frame at 2 samples per pixel, and 300 from random origins in the
+// scene's neighbourhood in random directions.
+std::vector<marcher::Ray> rays_for(const marcher::Program& prog) {
+    const marcher::Frame f = marcher::make_frame(prog, {24, 16, 2, 5});
+    std::vector<marcher::Ray> rays;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 24; ++x)
+            for (int s = 0; s < 2; ++s) rays.push_back(marcher::pixel_ray(f, x, y, s));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    for (int i = 0; i < 300; ++i) {
+        const glm::vec3 dir(u(rng), u(rng), u(rng));
+        if (glm::length(dir) < 1e-3f) continue;
+        rays.push_back({glm::vec3(u(rng), u(rng), u(rng) - 2.0f), glm::normalize(dir)});
+    }
+    return rays;
+}
+
+// The rays marched through the lanes as trace_batch.cpp marches them (full batches, refilled
+// as lanes leave), with distances from eval_batch.h; returns the rays whose Hit or step count
+// differs from march()'s.
+int lanes_against_march(const marcher::Program& prog, const marcher::MarchParams& mp,
+                        const std::vector<marcher::Ray>& rays) {
+    const int n = int(rays.size());
+    std::vector<marcher::Trace> out(rays.size());
+    std::vector<marcher::Hit> hits(rays.size());
+    marcher::MarchLanes lanes;
+    marcher::PointBatch pts;
+    float d[marcher::kBatch] = {};
+    int leaf[marcher::kBatch] = {};
+    int next = 0;
+    while (true) {
+        for (; lanes.active < marcher::kBatch && next < n; ++next) {
+            const marcher::MarchState start(prog, mp, rays[size_t(next)]);
+            if (start.running(mp)) lanes.push(next, rays[size_t(next)], start);
+        }
+        if (lanes.active == 0) break;
+        marcher::simd_march_points(lanes, pts);
+        marcher::evaluate_batch(prog, pts, lanes.active, d, leaf);
+        marcher::simd_march_step(prog, mp, lanes, d, leaf, out.data(), hits.data());
+    }
+    int bad = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+        const marcher::Hit h = marcher::march(prog, mp, rays[i]);
+        const marcher::Trace& tr = out[i];
+        bool ok = tr.hit == h.hit && tr.steps == h.steps;
+        if (ok && h.hit) {
+            const marcher::Hit& g = hits[i];
+            ok = same(g.t, h.t) && g.steps == h.steps && g.leaf == h.leaf && same(g.d, h.d) &&
+                 same(g.t_out, h.t_out) && same(g.d_out, h.d_out);
+        }
+        if (!ok && ++bad <= 3) {
+            CAPTURE(i, tr.hit, h.hit, tr.steps, h.steps, hits[i].t, h.t);
+            FAIL_CHECK("the lanes' march differs from march()");
+        }
+    }
+    return bad;
+}
+
+struct Setting {
+    std::string name;
+    marcher::MarchParams mp;
+    std::string control = "relaxed (precise)"; // the setting its steps must differ from
+};
+
+std::vector<Setting> settings() {
+    const marcher::MarchParams precise = marcher::precise_preset().march;
+    std::vector<Setting> out;
+    auto add = [&](std::string name, auto change) {
+        Setting s{std::move(name), precise};
+        change(s.mp);
+        out.push_back(s);
+    };
+    using marcher::Tracer;
+    add("relaxed (precise)", [](marcher::MarchParams&) {});
+    add("paper preset", [](marcher::MarchParams& mp) { mp = marcher::paper_preset().march; });
+    add("sphere", [](marcher::MarchParams& mp) { mp.tracer.kind = Tracer::Sphere; });
+    add("sphere, factor 0.5", [](marcher::MarchParams& mp) {
+        mp.tracer.kind = Tracer::Sphere, mp.tracer.sphere_factor = 0.5f;
+    });
+    add("enhanced", [](marcher::MarchParams& mp) { mp.tracer.kind = Tracer::Enhanced; });
+    add("auto", [](marcher::MarchParams& mp) { mp.tracer.kind = Tracer::AutoRelaxed; });
+    add("min step, t_max", [](marcher::MarchParams& mp) { mp.min_step = 2e-3f, mp.t_max = 6.0f; });
+    add("footprint", [](marcher::MarchParams& mp) { mp.footprint = 2.0f, mp.pixel_angle = 3e-3f; });
+    add("max 7 steps", [](marcher::MarchParams& mp) { mp.max_steps = 7; });
+    add("omega 1.9, no overstep check",
+        [](marcher::MarchParams& mp) { mp.omega = 1.9f, mp.tracer.check_overstep = false; });
+    add("t_max 5.55", [](marcher::MarchParams& mp) { mp.t_max = 5.55f; });
+    add("t_max 5.55, no end rule",
+        [](marcher::MarchParams& mp) { mp.t_max = 5.55f, mp.tracer.check_end = false; });
+    out.back().control = "t_max 5.55";
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("the lanes' march equals march() bit for bit on every target, tracer and setting",
+          "[simd][march]") {
+    TargetGuard guard;
+    marcher::simd_force_target(""); // listed before any is forced: a forced one lists itself
+    const std::vector<std::string> targets = marcher::simd_available_targets();
+    REQUIRE(!targets.empty());
+    const std::string dir = std::string(test::kSourceDir) + "/scenes/";
+    // an exact scene, CSG with a plane to the horizon, a displaced sphere (no exact bound
+    // everywhere), the Mandelbulb (an estimate: plain steps) and a function surface
+    for (const char* name :
+         {"spheres", "csg", "boxes", "displacement", "mandelbulb", "functions"}) {
+        const scene::Scene scn = scene::load_scene(dir + name + ".json");
+        for (const bool bounds : {true, false}) {
+            marcher::CompileOptions co = marcher::precise_preset().compile;
+            co.bounds = co.clip = bounds;
+            const auto prog = marcher::compile(scn, co);
+            const std::vector<marcher::Ray> rays = rays_for(*prog);
+            for (const Setting& s : settings())
+                for (const std::string& target : targets) {
+                    REQUIRE(marcher::simd_force_target(target));
+                    CAPTURE(name, bounds, s.name, target);
+                    CHECK(lanes_against_march(*prog, s.mp, rays) == 0);
+                }
+        }
+    }
+}
+
+TEST_CASE("the lanes' march follows every rule: a changed parameter changes its steps",
+          "[simd][march][negative]") {
+    // The comparison above is only as strong as march()'s sensitivity to the rules it checks:
+    // each of these settings changes the steps of the same rays, so a lane rule that ignored it
+    // would fail there.
+    // a sphere, a floor and a wall just before t_max = 5.55 (where steps on trust along the
+    // floor would end past it but for the end rule)
+    const auto prog = test::compile_surfaces(R"([
+      {"type": "sphere", "radius": 0.5, "material": "phong", "transform": {"translate": [0, 0, -2]}},
+      {"type": "plane", "normal": [0, 1, 0], "offset": -0.5, "material": "phong"},
+      {"type": "box", "half_extents": [10, 10, 0.5], "transform": {"translate": [0, 0, -6]}, "material": "phong"}])");
+    const std::vector<marcher::Ray> rays = rays_for(*prog);
+    const auto steps = [&](const marcher::MarchParams& mp) {
+        std::int64_t total = 0;
+        for (const marcher::Ray& r : rays) total += marcher::march(*prog, mp, r).steps;
+        return total;
+    };
+    for (const Setting& s : settings()) {
+        if (s.name == s.control) continue;
+        for (const Setting& c : settings())
+            if (c.name == s.control) {
+                CAPTURE(s.name, c.name);
+                CHECK(steps(s.mp) != steps(c.mp));
+            }
+    }
+}
+
+TEST_CASE("the lanes do not take segment tracing, whose evaluation has no batched form",
+          "[simd][march]") {
+    const auto prog = test::compile_surfaces(
+        R"([{"type": "sphere", "radius": 0.5, "material": "phong", "transform": {"translate": [0, 0, -2]}}])");
+    marcher::MarchParams mp = marcher::precise_preset().march;
+    CHECK(marcher::simd_march_covers(*prog, mp));
+    mp.tracer.kind = marcher::Tracer::Segment;
+    CHECK(!marcher::simd_march_covers(*prog, mp));
+}
