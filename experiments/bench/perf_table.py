@@ -620,6 +620,15 @@ def main():
                      v.get(key))
         w("")
 
+    # --- Profile (profile.sh's own file, when it has been run) -------------------------------
+    profile = os.path.join(args.dir, "profile.md")
+    if os.path.exists(profile):
+        w("## Where a frame's time goes")
+        w("")
+        w("Sampled by Linux perf, written by `bash experiments/bench/profile.sh` (a separate run, "
+          "its own commit and date there): [profile.md](profile.md).")
+        w("")
+
     # --- Floors --------------------------------------------------------------------------
     w("## Floors")
     w("")
