@@ -616,26 +616,41 @@ std::string simd_description(const Program& prog) {
     return simd_target_name();
 }
 
+namespace {
+// The target simd_force_target set (0: none). Highway's SupportedTargets() and
+// SupportedAndGeneratedTargets() return only a forced target, so listing the CPU's targets
+// lifts the force for the listing and puts it back.
+std::atomic<std::int64_t> g_forced{0};
+
+void restrict_to(std::int64_t target) {
+    g_forced.store(target);
+    hwy::SetSupportedTargetsForTest(target);
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+}
+} // namespace
+
 std::vector<std::string> simd_available_targets() {
+    const std::int64_t forced = g_forced.load();
+    if (forced != 0) hwy::SetSupportedTargetsForTest(0);
     std::vector<std::string> names;
     for (const std::int64_t t : hwy::SupportedAndGeneratedTargets())
         names.emplace_back(hwy::TargetName(t));
+    if (forced != 0) restrict_to(forced);
     return names;
 }
 
 bool simd_force_target(const std::string& name) {
     if (name.empty()) {
-        hwy::SetSupportedTargetsForTest(0);
-        hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+        restrict_to(0);
         return true;
     }
     hwy::SetSupportedTargetsForTest(0); // list from the CPU's own targets, not a forced one
     for (const std::int64_t t : hwy::SupportedAndGeneratedTargets()) {
         if (name != hwy::TargetName(t)) continue;
-        hwy::SetSupportedTargetsForTest(t);
-        hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+        restrict_to(t);
         return true;
     }
+    if (g_forced.load() != 0) restrict_to(g_forced.load()); // unknown name: nothing changes
     return false;
 }
 

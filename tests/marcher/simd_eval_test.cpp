@@ -111,6 +111,18 @@ TEST_CASE("simd_available_targets lists the best target first and the scalar fal
     CHECK(!marcher::simd_force_target("no such target"));
 }
 
+TEST_CASE("simd_available_targets lists every target while one is forced", "[simd]") {
+    // The loops over targets below ask for the list with the last target still forced: a list
+    // of that target alone would test the others only once.
+    const auto targets = marcher::simd_available_targets();
+    TargetGuard guard;
+    REQUIRE(marcher::simd_force_target(targets.back()));
+    CHECK(marcher::simd_available_targets() == targets);
+    CHECK(marcher::simd_target_name() == targets.back()); // still forced
+    CHECK(!marcher::simd_force_target("no such target")); // and changes nothing
+    CHECK(marcher::simd_target_name() == targets.back());
+}
+
 TEST_CASE("every vectorised primitive equals evaluate() bit for bit on every target", "[simd]") {
     TargetGuard guard;
     const auto points = random_points(2000, 2.0f, 7);
