@@ -148,7 +148,8 @@ marchlab_test(marcher_tests marcher
   marcher/expr_eval_test.cpp
   marcher/expr_lipschitz_test.cpp
   marcher/function_surface_test.cpp
-  marcher/simd_eval_test.cpp)
+  marcher/simd_eval_test.cpp
+  marcher/simd_clip_test.cpp)
 target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
