@@ -1,8 +1,9 @@
 // marcher/simd_clip.h: simd_ray_intervals gives ray_interval's lo and hi bit for bit, on every
 // Highway target this CPU runs, for the regions of every shipped scene, for hand-built region
 // programs of each op (anchored by closed-form intervals), for a scene clipped through its
-// hierarchy, and for the malformed programs that ray_interval answers with [0, kUnbounded);
-// batches of 1 to 64 rays, so that the padded last vector of every target is exercised.
+// hierarchy (and by the box fallback without one), and for the malformed programs that ray_interval
+// answers with [0, kUnbounded); batches of 1 to 64 rays, so that the padded last vector of every
+// target is exercised.
 #include "marcher/frame.h"
 #include "marcher/preset.h"
 #include "marcher/ray_clip.h"
@@ -351,7 +352,7 @@ TEST_CASE("SIMD clipping answers ray_interval's uniform cases", "[simd][clip]") 
     }
 }
 
-TEST_CASE("SIMD clipping through the top-level hierarchy equals the scalar traversal",
+TEST_CASE("SIMD clipping through the top-level hierarchy, or the box fallback, equals the scalar",
           "[simd][clip][bvh]") {
     TargetGuard guard;
     // 80 spheres of random radii in a slab, a plane below and an infinite cylinder: too many
@@ -399,6 +400,14 @@ TEST_CASE("SIMD clipping through the top-level hierarchy equals the scalar trave
     CHECK(met > int(rays.size()) / 4); // not only misses
     for (const float eps : {1e-5f, 0.02f})
         check_everywhere(prog->regions, eps, rays, prog->bvh_nodes, prog->bvh_items);
+    // Without the hierarchy, the fallback is the box around the balls (a Box region).
+    const auto boxed = marcher::compile(scene::parse_scene(text, "test.json"), {.bvh = false});
+    REQUIRE(boxed->options.clip);
+    int boxes = 0;
+    for (int i = 0; i < boxed->regions.count; ++i)
+        boxes += boxed->regions.code[i].op == RegionOp::Box;
+    REQUIRE(boxes == 1);
+    check_everywhere(boxed->regions, 1e-5f, rays);
 }
 
 // A negative control: the comparison is not vacuous. Against a reference whose balls are one
