@@ -81,11 +81,13 @@ struct MarchState {
 
     MarchState() = default;
     MARCH_HD MarchState(const Program& prog, const MarchParams& mp, const Ray& ray)
+        // Without regions (not compiled, or overflowed) the interval is [0, infinity).
+        : MarchState(prog, mp,
+                     ray_interval(prog.regions, mp.eps, ray, prog.bvh_nodes, prog.bvh_items)) {}
+    // The same, from the ray's interval already clipped (simd_clip.h clips many at once).
+    MARCH_HD MarchState(const Program& prog, const MarchParams& mp, Interval clip)
         : t_stop(mp.t_max), omega(prog.all_bounds ? mp.omega : 1.0f),
           tracer(prog.all_bounds ? mp.tracer.kind : Tracer::Sphere) {
-        // Without regions (not compiled, or overflowed) the interval is [0, infinity).
-        const Interval clip =
-            ray_interval(prog.regions, mp.eps, ray, prog.bvh_nodes, prog.bvh_items);
         if (clip.lo > clip.hi) {
             t_stop = 0.0f;
         } else {
@@ -102,7 +104,7 @@ struct MarchState {
     // segment: the ray segment that the evaluation at t bounds d's slope over (eval_segment.h).
     MARCH_HD float segment_length() const { return glm::min(segment, t_stop - t); }
 
-    // Takes the distance d evaluated at t, and for segment the lower bound lo on d's slope over
+    // Takes the distance d evaluated at t, and for segment the lower line's slope lo of d over
     // [t, t + segment_length()]; returns true on a hit (t is then the hit).
     MARCH_HD bool step(const MarchParams& mp, float d, float lo = -1.0f) {
         ++steps;

@@ -3,9 +3,11 @@
 #include "marcher/eval_batch_gradient.h"
 #include "marcher/simd_eval.h"
 #if MARCHLAB_HAVE_HIGHWAY
+#include "marcher/simd_clip.h"
 #include "marcher/simd_march.h"
 #endif
 
+#include <algorithm>
 #include <vector>
 
 namespace marcher {
@@ -95,12 +97,28 @@ void march_lanes(const Program& prog, bool simd, const MarchParams& mp, const Ra
     PointBatch pts;
     float d[kBatch] = {}; // read a vector at a time: the lanes past `active` are loaded, unused
     int leaf[kBatch] = {}, visits[kBatch];
-    int next = 0;
+    // the next rays, clipped kBatch at a time (simd_clip.h) ahead of the lanes that take them
+    RayLanes ahead;
+    float lo[kBatch], hi[kBatch];
+    int first = 0, clipped = 0, taken = 0; // rays [first, first + clipped), taken of them
     auto refill = [&] {
-        for (; lanes.active < kBatch && next < n; ++next) {
-            out[next] = Trace{};
-            const MarchState start(prog, mp, rays[next]);
-            if (start.running(mp)) lanes.push(next, rays[next], start); // else no step
+        while (lanes.active < kBatch) {
+            if (taken == clipped) {
+                first += clipped, taken = 0, clipped = std::min(kBatch, n - first);
+                if (clipped <= 0) return;
+                for (int i = 0; i < clipped; ++i) {
+                    const Ray& r = rays[first + i];
+                    ahead.ox[i] = r.origin.x, ahead.oy[i] = r.origin.y, ahead.oz[i] = r.origin.z;
+                    ahead.dx[i] = r.dir.x, ahead.dy[i] = r.dir.y, ahead.dz[i] = r.dir.z;
+                }
+                simd_ray_intervals(prog.regions, mp.eps, ahead, clipped, lo, hi, prog.bvh_nodes,
+                                   prog.bvh_items);
+            }
+            const int r = first + taken;
+            out[r] = Trace{};
+            const MarchState start(prog, mp, Interval{lo[taken], hi[taken]});
+            ++taken;
+            if (start.running(mp)) lanes.push(r, rays[r], start); // else no step
         }
     };
     refill();
