@@ -19,8 +19,9 @@
 // detail::hierarchy_interval and the results are loaded back into the vector.
 //
 // Where Highway is absent (the minimal build), simd_clip_none.cpp loops ray_interval instead.
-// Whether to call this rather than ray_interval is the caller's choice; MARCHLAB_SIMD
-// (simd_eval.h) does not switch it, but simd_force_target does choose its target too.
+// Whether to call this rather than ray_interval is the caller's choice: trace_batch.cpp calls it
+// for the rays of its SIMD lanes, which MARCHLAB_SIMD=off (simd_eval.h) turns off along with the
+// rest; simd_force_target chooses its target too.
 #pragma once
 
 #include "marcher/eval_batch.h"

@@ -17,13 +17,17 @@ HWY_BEFORE_NAMESPACE();
 namespace marcher {
 namespace HWY_NAMESPACE {
 
+// Vectors tile the batch exactly, so no load or store passes lane kBatch (or pts, or d).
 constexpr int kMaxN = int(HWY_LANES(float));
-static_assert(kMaxN <= kMarchLanes - kBatch, "MarchLanes' padding is too short");
+#if !HWY_HAVE_SCALABLE
+static_assert(kBatch % kMaxN == 0, "a batch must be whole vectors");
+#endif
 
 void MarchPoints(const MarchLanes& L, PointBatch& pts) {
     const DF df;
     const int N = int(hn::Lanes(df));
-    for (int i = 0; i < L.active; i += N) { // kBatch is a multiple of N: no store passes pts
+    HWY_ASSERT(kBatch % N == 0 && N <= kMaxN); // scalable vectors: checked at run time
+    for (int i = 0; i < L.active; i += N) {    // kBatch is a multiple of N: no store passes pts
         const VF t = hn::Load(df, L.t + i);
         hn::StoreU(hn::Load(df, L.ox + i) + t * hn::Load(df, L.dx + i), df, pts.x + i);
         hn::StoreU(hn::Load(df, L.oy + i) + t * hn::Load(df, L.dy + i), df, pts.y + i);

@@ -20,9 +20,9 @@
 
 namespace marcher {
 
-// Room for a full vector past the last lane: compress stores and the last partial vector may
-// touch up to 16 lanes (AVX-512's floats) beyond kBatch.
-inline constexpr int kMarchLanes = kBatch + 16;
+// Lanes are processed a whole vector at a time; kBatch is a multiple of every target's
+// width, so no access passes lane kBatch (the lanes past `active` are loaded and masked off).
+inline constexpr int kMarchLanes = kBatch;
 
 struct MarchLanes {
     alignas(64) float ox[kMarchLanes], oy[kMarchLanes], oz[kMarchLanes]; // ray origins
@@ -34,7 +34,7 @@ struct MarchLanes {
     alignas(64) std::int32_t ray[kMarchLanes]; // the index of the lane's ray in the caller's arrays
     int active = 0;                            // lanes [0, active) are marching
 
-    MarchLanes(); // every lane zeroed, padding included (it is loaded, never used)
+    MarchLanes(); // every lane zeroed (those past `active` are loaded, never used)
 
     // Appends a ray at the state march() starts it in (s.running(mp) is the caller's test).
     void push(int index, const Ray& r, const MarchState& s) {
@@ -52,7 +52,8 @@ bool simd_march_covers(const Program& prog, const MarchParams& mp);
 // The active lanes' points, origin + t dir, into pts (as march() computes them).
 void simd_march_points(const MarchLanes& lanes, PointBatch& pts);
 
-// MarchState::step for every active lane with d[i], leaf[i] evaluated at its point. A lane
+// MarchState::step for every active lane with d[i], leaf[i] evaluated at its point (d is read
+// a whole vector at a time: kBatch entries must be readable). A lane
 // that hits writes hits[ray] = march()'s Hit and out[ray].hit, out[ray].steps; one that stops
 // without a hit writes out[ray].steps; both leave, and the others close up in order. Requires
 // simd_march_covers(prog, mp).

@@ -7,6 +7,7 @@
 #include "marcher/render_cpu.h"
 #include "marcher/simd_eval.h"
 #include "marcher/simd_march.h"
+#include "marcher/trace_batch.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
 #include "tests/support/test_paths.h"
@@ -14,6 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -22,7 +24,10 @@
 namespace {
 
 struct TargetGuard {
-    ~TargetGuard() { marcher::simd_force_target(""); }
+    ~TargetGuard() {
+        marcher::simd_force_target("");
+        marcher::set_simd_enabled(true);
+    }
 };
 
 bool same(float a, float b) {
@@ -120,6 +125,24 @@ std::vector<Setting> settings() {
     add("t_max 5.55, no end rule",
         [](marcher::MarchParams& mp) { mp.t_max = 5.55f, mp.tracer.check_end = false; });
     out.back().control = "t_max 5.55";
+    // the rules that bound a step, crossed with the tracers whose steps they bound (for
+    // coverage; the control cases above show each rule moves the steps)
+    for (const auto& [tracer, label] :
+         {std::pair{Tracer::Sphere, "sphere"}, std::pair{Tracer::Enhanced, "enhanced"},
+          std::pair{Tracer::AutoRelaxed, "auto"}}) {
+        const std::string t = label;
+        const Tracer kind = tracer; // a structured binding cannot be captured (clang 14)
+        add(t + ", min step", [&](marcher::MarchParams& mp) {
+            mp.tracer.kind = kind, mp.min_step = 2e-3f, mp.tracer.sphere_factor = 0.5f;
+        });
+        add(t + ", t_max 5.55, no end rule", [&](marcher::MarchParams& mp) {
+            mp.tracer.kind = kind, mp.t_max = 5.55f, mp.tracer.check_end = false;
+        });
+        add(t + ", no overstep check", [&](marcher::MarchParams& mp) {
+            mp.tracer.kind = kind, mp.tracer.check_overstep = false;
+        });
+        for (int k = 0; k < 3; ++k) out[out.size() - 1 - size_t(k)].control.clear();
+    }
     return out;
 }
 
@@ -170,7 +193,7 @@ TEST_CASE("the lanes' march follows every rule: a changed parameter changes its 
         return total;
     };
     for (const Setting& s : settings()) {
-        if (s.name == s.control) continue;
+        if (s.control.empty() || s.control == s.name) continue;
         for (const Setting& c : settings())
             if (c.name == s.control) {
                 CAPTURE(s.name, c.name);
@@ -187,4 +210,141 @@ TEST_CASE("the lanes do not take segment tracing, whose evaluation has no batche
     CHECK(marcher::simd_march_covers(*prog, mp));
     mp.tracer.kind = marcher::Tracer::Segment;
     CHECK(!marcher::simd_march_covers(*prog, mp));
+}
+
+TEST_CASE("scripted distances: NaN, infinities, -0, inside, unresolvable steps, on every lane",
+          "[simd][march]") {
+    // Each lane is fed its own sequence of distances (the SDF replaced by a script), and its
+    // march is compared with MarchState::step fed the same sequence: every branch of the step
+    // rule, in every lane position, whatever distances the scenes happen to produce.
+    TargetGuard guard;
+    marcher::simd_force_target("");
+    const std::vector<std::string> targets = marcher::simd_available_targets();
+    const float nan = NAN, inf = INFINITY;
+    const std::vector<std::vector<float>> scripts = {
+        {0.5f, 0.4f, 0.3f, 1e-6f},         // approach, hit
+        {0.5f, 0.6f, -1e-3f, 0.2f, 1e-6f}, // relaxed step lands inside: undone
+        {0.5f, nan, 0.2f},                 // NaN: no hit, t becomes NaN, the ray stops
+        {0.5f, inf},                       // infinite distance: t leaves the interval
+        {-0.0f},                           // -0 at the start: a hit
+        {0.3f, -inf},                      // -inf: inside
+        {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, // parallel: runs out of steps
+        {0.5f, 0.45f, 0.5f, 0.2f, 0.9f, 0.01f, 1e-4f, 1e-6f},
+    };
+    for (const bool far : {false, true}) { // far: t = 1e7, where t + 1e-3 == t
+        const marcher::Interval clip =
+            far ? marcher::Interval{1e7f, 1e8f} : marcher::Interval{0.0f, 100.0f};
+        const auto prog =
+            test::compile_surfaces(R"([{"type": "sphere", "radius": 0.5, "material": "phong"}])");
+        for (const Setting& st : settings()) {
+            marcher::MarchParams mp = st.mp;
+            mp.max_steps = 6;
+            const auto distance = [&](int ray, int step) {
+                const std::vector<float>& sc = scripts[size_t(ray) % scripts.size()];
+                const float d = sc[std::min(size_t(step), sc.size() - 1)];
+                return far && ray % 3 == 0 ? d * 1e-4f : d;
+            };
+            // the reference: MarchState::step on each script
+            const int rays = 3 * int(scripts.size()) + 5; // every script in several lanes
+            std::vector<marcher::Hit> want(static_cast<size_t>(rays));
+            std::vector<int> want_steps(static_cast<size_t>(rays));
+            for (int r = 0; r < rays; ++r) {
+                marcher::MarchState s(*prog, mp, clip);
+                want[size_t(r)] = {false, 0.0f, 0, -1, 0.0f, 0.0f, 0.0f};
+                while (s.running(mp)) {
+                    const float d = distance(r, s.steps);
+                    if (s.step(mp, d)) {
+                        want[size_t(r)] = {true, s.t, s.steps, 7, d, s.t_prev, s.d_prev};
+                        break;
+                    }
+                }
+                want_steps[size_t(r)] = s.steps;
+            }
+            for (const std::string& target : targets) {
+                REQUIRE(marcher::simd_force_target(target));
+                marcher::MarchLanes lanes;
+                const marcher::Ray ray{glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, -1.0f)};
+                for (int r = 0; r < rays; ++r) {
+                    const marcher::MarchState start(*prog, mp, clip);
+                    if (start.running(mp)) lanes.push(r, ray, start); // as trace_batch does
+                }
+                std::vector<marcher::Trace> out(static_cast<size_t>(rays));
+                std::vector<marcher::Hit> hits(static_cast<size_t>(rays));
+                float d[marcher::kBatch] = {};
+                int leaf[marcher::kBatch];
+                std::fill(leaf, leaf + marcher::kBatch, 7);
+                while (lanes.active > 0) {
+                    for (int i = 0; i < lanes.active; ++i)
+                        d[i] = distance(lanes.ray[i], lanes.steps[i]);
+                    marcher::simd_march_step(*prog, mp, lanes, d, leaf, out.data(), hits.data());
+                }
+                int bad = 0;
+                for (int r = 0; r < rays; ++r) {
+                    const marcher::Hit& w = want[size_t(r)];
+                    const marcher::Hit& g = hits[size_t(r)];
+                    bool ok = out[size_t(r)].hit == w.hit &&
+                              out[size_t(r)].steps == want_steps[size_t(r)];
+                    if (ok && w.hit)
+                        ok = same(g.t, w.t) && g.steps == w.steps && g.leaf == w.leaf &&
+                             same(g.d, w.d) && same(g.t_out, w.t_out) && same(g.d_out, w.d_out);
+                    if (!ok && ++bad <= 3) {
+                        CAPTURE(target, st.name, far, r, out[size_t(r)].steps,
+                                want_steps[size_t(r)]);
+                        FAIL_CHECK("scripted lane differs from MarchState::step");
+                    }
+                }
+                CHECK(bad == 0);
+            }
+        }
+    }
+}
+
+TEST_CASE("a hierarchy's program marches the same with the lanes as without, visits included",
+          "[simd][march][bvh]") {
+    // 12 top-level spheres: a BvhUnion (distances by eval_batch.h, which counts the hierarchy's
+    // visits) and the clipping regions' hierarchy fallback; trace_batch with the lanes (every
+    // target) against trace_batch without them (MARCHLAB_SIMD off), every Trace field.
+    TargetGuard guard;
+    std::string surfaces = "[";
+    for (int i = 0; i < 12; ++i)
+        surfaces +=
+            std::string(i ? "," : "") +
+            R"({"type": "sphere", "radius": 0.3, "material": "phong", "transform": {"translate": [)" +
+            std::to_string(0.8 * (i % 4) - 1.2) + ", " + std::to_string(0.8 * (i / 4) - 0.8) +
+            ", " + std::to_string(-2.0 - 0.3 * (i % 3)) + "]}}";
+    surfaces += "]";
+    const auto prog = test::compile_surfaces(surfaces);
+    bool has_bvh = false;
+    for (int c = 0; c < prog->count; ++c)
+        has_bvh = has_bvh || prog->code[c].op == marcher::Op::BvhUnion;
+    REQUIRE(has_bvh);
+    const std::vector<marcher::Ray> rays = rays_for(*prog);
+    const int n = int(rays.size());
+    const marcher::MarchParams mp = marcher::precise_preset().march;
+    std::vector<marcher::Trace> base(rays.size()), lanes(rays.size());
+    marcher::set_simd_enabled(false);
+    marcher::trace_batch(*prog, mp, rays.data(), n, base.data());
+    marcher::set_simd_enabled(true);
+    marcher::simd_force_target("");
+    std::int64_t visits = 0;
+    for (const marcher::Trace& t : base) visits += t.bvh_visits;
+    CHECK(visits > 0);
+    for (const std::string& target : marcher::simd_available_targets()) {
+        REQUIRE(marcher::simd_force_target(target));
+        marcher::trace_batch(*prog, mp, rays.data(), n, lanes.data());
+        int bad = 0;
+        for (size_t i = 0; i < rays.size(); ++i) {
+            const marcher::Trace &a = base[i], &b = lanes[i];
+            const bool ok = a.hit == b.hit && same(a.t, b.t) && a.steps == b.steps &&
+                            a.bvh_visits == b.bvh_visits && a.leaf == b.leaf &&
+                            same(a.normal.x, b.normal.x) && same(a.normal.y, b.normal.y) &&
+                            same(a.normal.z, b.normal.z) && same(a.color.x, b.color.x) &&
+                            same(a.color.y, b.color.y) && same(a.color.z, b.color.z);
+            if (!ok && ++bad <= 3) {
+                CAPTURE(target, i, a.steps, b.steps, a.bvh_visits, b.bvh_visits, a.t, b.t);
+                FAIL_CHECK("trace_batch with the lanes differs");
+            }
+        }
+        CHECK(bad == 0);
+    }
 }
