@@ -23,7 +23,8 @@ else()
   find_package(hwy 1.0 CONFIG REQUIRED)
 endif()
 if(hwy_FOUND)
-  target_sources(marchlab_marcher PRIVATE simd_eval.cpp simd_clip.cpp simd_march.cpp)
+  target_sources(marchlab_marcher PRIVATE simd_eval.cpp simd_clip.cpp simd_march.cpp
+              simd_gradient.cpp)
   # trace_batch.cpp marches in simd_march.h's lanes only where Highway is (no stand-in)
   target_compile_definitions(marchlab_marcher PRIVATE MARCHLAB_HAVE_HIGHWAY=1)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -33,7 +34,8 @@ if(hwy_FOUND)
     if(MARCHLAB_SANITIZE)
       set(disabled "HWY_SSSE3|HWY_SSE4|HWY_AVX2")
     endif()
-    set_source_files_properties(simd_eval.cpp simd_clip.cpp simd_march.cpp PROPERTIES
+    set_source_files_properties(simd_eval.cpp simd_clip.cpp simd_march.cpp simd_gradient.cpp
+                                PROPERTIES
                                 COMPILE_OPTIONS "-march=x86-64"
                                 COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${disabled})")
   endif()

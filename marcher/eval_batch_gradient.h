@@ -11,6 +11,7 @@
 
 #include "marcher/eval_batch.h"
 #include "marcher/eval_gradient.h"
+#include "marcher/simd_gradient.h"
 
 namespace marcher {
 
@@ -22,6 +23,9 @@ inline void leaf_gradient_lanes(const Program& prog, const Instr& in, int index,
                                 const PointBatch& pts, int n, float* __restrict v,
                                 float* __restrict gx, float* __restrict gy, float* __restrict gz,
                                 int* __restrict tag) {
+    // Sphere, Box and Plane in SIMD lanes where SIMD is on (the same bits)
+    if constexpr (op == Op::Sphere || op == Op::Box || op == Op::Plane)
+        if (simd_leaf_gradient(in, index, pts, n, v, gx, gy, gz, tag)) return;
     if (in.translate_only) {
         const glm::vec3 o = in.xf.origin;
         for (int i = 0; i < n; ++i) {

@@ -372,16 +372,6 @@ HWY_INLINE VF local_sdf(Context& ctx, const Instr& in, P3 p, MF valid) {
     }
 }
 
-// eval.h's to_leaf_frame: a translation, or glm's mat3 * (p - origin), columns summed in order.
-HWY_INLINE P3 to_leaf_frame(const Instr& in, P3 w) {
-    const P3 q = sub3(w, in.xf.origin);
-    if (in.translate_only) return q;
-    const glm::mat3& m = in.xf.to_local;
-    return {(S(m[0][0]) * q.x + S(m[1][0]) * q.y) + S(m[2][0]) * q.z,
-            (S(m[0][1]) * q.x + S(m[1][1]) * q.y) + S(m[2][1]) * q.z,
-            (S(m[0][2]) * q.x + S(m[1][2]) * q.y) + S(m[2][2]) * q.z};
-}
-
 template <Op op>
 HWY_INLINE VF leaf(Context& ctx, const Instr& in, P3 w, MF valid) {
     return local_sdf<op>(ctx, in, to_leaf_frame(in, w), valid) * S(in.xf.scale);

@@ -2,6 +2,7 @@
 // CMakeLists.txt's MARCHLAB_MINIMAL): no program is covered, so trace_batch keeps eval_batch.h's
 // interpreter, and the provenance says why.
 #include "marcher/simd_eval.h"
+#include "marcher/simd_gradient.h"
 
 namespace marcher {
 
@@ -34,6 +35,11 @@ void set_simd_enabled(bool) {}
 
 std::string simd_description(const Program&) {
     return "eval_batch (built without Highway)";
+}
+
+bool simd_leaf_gradient(const Instr&, int, const PointBatch&, int, float*, float*, float*, float*,
+                        int*) {
+    return false; // eval_batch_gradient.h's lane loop
 }
 
 } // namespace marcher

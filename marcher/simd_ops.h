@@ -1,15 +1,17 @@
 // The lane operations every Highway source of the marcher shares (simd_eval.cpp,
-// simd_march.cpp, simd_clip.cpp): the vector types and glm's min, max, abs, dot and length
-// with glm's exact IEEE semantics, so that SIMD code computes the scalar code's values bit for
-// bit. Per target: a file compiled through foreach_target.h includes this inside
-// HWY_BEFORE_NAMESPACE(), once for each target (the include guard toggles with
-// HWY_TARGET_TOGGLE, as Highway's own per-target headers do).
+// simd_march.cpp, simd_clip.cpp, simd_gradient.cpp): the vector types, glm's min, max, abs, dot
+// and length with glm's exact IEEE semantics, and a leaf's frame (eval.h's to_leaf_frame), so
+// that SIMD code computes the scalar code's values bit for bit. Per target: a file compiled through
+// foreach_target.h includes this inside HWY_BEFORE_NAMESPACE(), once for each target (the include
+// guard toggles with HWY_TARGET_TOGGLE, as Highway's own per-target headers do).
 #if defined(MARCHER_SIMD_OPS_H_) == defined(HWY_TARGET_TOGGLE) // NOLINT
 #ifdef MARCHER_SIMD_OPS_H_
 #undef MARCHER_SIMD_OPS_H_
 #else
 #define MARCHER_SIMD_OPS_H_
 #endif
+
+#include "marcher/program.h" // Instr, for the leaf frame
 
 #include <glm/glm.hpp>
 #include <hwy/highway.h>
@@ -75,6 +77,16 @@ HWY_INLINE VF dot3(P3 a, P3 b) {
 }
 HWY_INLINE P3 sub3(P3 p, glm::vec3 a) {
     return {p.x - S(a.x), p.y - S(a.y), p.z - S(a.z)};
+}
+
+// eval.h's to_leaf_frame: a translation, or glm's mat3 * (p - origin), columns summed in order.
+HWY_INLINE P3 to_leaf_frame(const Instr& in, P3 w) {
+    const P3 q = sub3(w, in.xf.origin);
+    if (in.translate_only) return q;
+    const glm::mat3& m = in.xf.to_local;
+    return {(S(m[0][0]) * q.x + S(m[1][0]) * q.y) + S(m[2][0]) * q.z,
+            (S(m[0][1]) * q.x + S(m[1][1]) * q.y) + S(m[2][1]) * q.z,
+            (S(m[0][2]) * q.x + S(m[1][2]) * q.y) + S(m[2][2]) * q.z};
 }
 
 } // namespace HWY_NAMESPACE

@@ -150,7 +150,8 @@ marchlab_test(marcher_tests marcher
   marcher/function_surface_test.cpp
   marcher/simd_eval_test.cpp
   marcher/simd_march_test.cpp
-  marcher/simd_clip_test.cpp)
+  marcher/simd_clip_test.cpp
+  marcher/simd_gradient_test.cpp)
 target_link_libraries(marcher_tests PRIVATE marchlab_marcher)
 
 # The references against hand-computed rays and each other; the image comparisons come from
