@@ -146,6 +146,15 @@ void MarchStep(const Program& prog, const MarchParams& mp, MarchLanes& L, const 
             }
         }
 
+        const VI relaxed_bits =
+            hn::IfThenElseZero(hn::RebindMask(di, relaxed_next), hn::Set(di, 1));
+        if (kept == i && hn::AllTrue(df, keep)) { // the common case: nothing moves but the state
+            hn::Store(t_next, df, L.t + i), hn::Store(tp_next, df, L.t_prev + i);
+            hn::Store(dp_next, df, L.d_prev + i), hn::Store(slope_next, df, L.slope + i);
+            hn::Store(steps, di, L.steps + i), hn::Store(relaxed_bits, di, L.relaxed + i);
+            kept += N;
+            continue;
+        }
         // the others close up in order (kept <= i: the stores land on lanes already read)
         const MI keep_i = hn::RebindMask(di, keep);
         hn::CompressBlendedStore(t_next, keep, df, L.t + kept);
@@ -160,9 +169,7 @@ void MarchStep(const Program& prog, const MarchParams& mp, MarchLanes& L, const 
         hn::CompressBlendedStore(hn::Load(df, L.dy + i), keep, df, L.dy + kept);
         hn::CompressBlendedStore(hn::Load(df, L.dz + i), keep, df, L.dz + kept);
         hn::CompressBlendedStore(steps, keep_i, di, L.steps + kept);
-        hn::CompressBlendedStore(
-            hn::IfThenElseZero(hn::RebindMask(di, relaxed_next), hn::Set(di, 1)), keep_i, di,
-            L.relaxed + kept);
+        hn::CompressBlendedStore(relaxed_bits, keep_i, di, L.relaxed + kept);
         kept += int(hn::CompressBlendedStore(hn::Load(di, L.ray + i), keep_i, di, L.ray + kept));
     }
     L.active = kept;
