@@ -12,6 +12,7 @@
 #include "scenes/loader.h"
 #include "tests/support/scene_files.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/simd_targets.h"
 #include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
@@ -34,16 +35,6 @@ using marcher::Ray;
 using marcher::RayRegions;
 using marcher::RegionInstr;
 using marcher::RegionOp;
-
-// Restores the CPU's best target when a case ends, passed or not.
-struct TargetGuard {
-    ~TargetGuard() { marcher::simd_force_target(""); }
-};
-
-// Equal bits: -0 against +0 and any NaN count as differences.
-bool same(float a, float b) {
-    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
-}
 
 constexpr int kSizes[] = {1, 5, 16, 17, 63, 64};
 
@@ -86,7 +77,7 @@ int mismatches(const RayRegions& regions, float eps, const std::vector<Ray>& ray
         for (int i = 0; i < count; ++i) {
             const Ray& r = rays[first + size_t(i)];
             const Interval s = ref(regions, eps, r, nodes, items);
-            if (same(s.lo, lo[i]) && same(s.hi, hi[i])) continue;
+            if (test::same_bits(s.lo, lo[i]) && test::same_bits(s.hi, hi[i])) continue;
             if (++bad <= 3 && report) {
                 CAPTURE(target, n, r.origin.x, r.origin.y, r.origin.z, r.dir.x, r.dir.y, r.dir.z,
                         s.lo, lo[i], s.hi, hi[i]);
@@ -221,7 +212,7 @@ std::vector<ShippedScene> shipped_scenes() {
 } // namespace
 
 TEST_CASE("SIMD clipping equals ray_interval on every shipped scene", "[simd][clip]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto scenes = shipped_scenes();
     REQUIRE(scenes.size() >= 10);
     int clipped = 0;
@@ -238,7 +229,7 @@ TEST_CASE("SIMD clipping equals ray_interval on every shipped scene", "[simd][cl
 }
 
 TEST_CASE("SIMD clipping of each region op, anchored in closed form", "[simd][clip]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const Ray down_z{vec3(0.0f), vec3(0, 0, -1)};
     // A unit ball 5 down the ray: [4, 6], widened by the relative slack 1e-5 (1 + 5).
     const RayRegions ball = program({leaf(RegionOp::Ball, {0, 0, -5, 1})});
@@ -331,7 +322,7 @@ TEST_CASE("SIMD clipping of each region op, anchored in closed form", "[simd][cl
 }
 
 TEST_CASE("SIMD clipping answers ray_interval's uniform cases", "[simd][clip]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const RegionInstr ball = leaf(RegionOp::Ball, {0, 0, -5, 1});
     const RegionInstr U = op(RegionOp::Union);
     RegionInstr hierarchy = op(RegionOp::Hierarchy);
@@ -354,7 +345,7 @@ TEST_CASE("SIMD clipping answers ray_interval's uniform cases", "[simd][clip]") 
 
 TEST_CASE("SIMD clipping through the top-level hierarchy, or the box fallback, equals the scalar",
           "[simd][clip][bvh]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     // 80 spheres of random radii in a slab, a plane below and an infinite cylinder: too many
     // for the region program, so the regions are the hierarchy's balls joined with the plane's
     // half-space and the cylinder's own region (ray_clip.h).
@@ -414,7 +405,7 @@ TEST_CASE("SIMD clipping through the top-level hierarchy, or the box fallback, e
 // ulp larger (as a changed rounding slack would move them, or less), it finds differences on
 // every target, where ray_interval itself gives none.
 TEST_CASE("the SIMD clipping comparison sees a one-ulp change", "[simd][clip]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const Reference nudged = [](const RayRegions& r, float eps, const Ray& ray,
                                 const marcher::BvhNode* nodes, const marcher::BvhItem* items) {
         RayRegions wider = r;

@@ -9,6 +9,7 @@
 #include "scenes/loader.h"
 #include "tests/support/scene_files.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/simd_targets.h"
 #include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
@@ -22,17 +23,9 @@
 
 namespace {
 
-// Restores the CPU's best target and the SIMD switch when a case ends, passed or not.
-struct TargetGuard {
-    ~TargetGuard() {
-        marcher::simd_force_target("");
-        marcher::set_simd_enabled(true);
-    }
-};
-
 // Equal bits, or both NaN (the sign of a NaN may differ: simd_eval.h).
 bool same(float a, float b) {
-    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) || (a != a && b != b);
+    return test::same_bits(a, b) || (a != a && b != b);
 }
 
 // Every point of `points`, in batches of `n` (odd sizes exercise the padded last vector),
@@ -103,7 +96,7 @@ TEST_CASE("simd_available_targets lists the best target first and the scalar fal
     CHECK(targets.front() == marcher::simd_target_name());
     // the fallback: one lane with GCC 12 (SCALAR), four emulated with clang (EMU128)
     CHECK((targets.back() == "SCALAR" || targets.back() == "EMU128"));
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     for (const auto& t : targets) {
         REQUIRE(marcher::simd_force_target(t));
         CHECK(marcher::simd_target_name() == t);
@@ -115,7 +108,7 @@ TEST_CASE("simd_available_targets lists every target while one is forced", "[sim
     // The loops over targets below ask for the list with the last target still forced: a list
     // of that target alone would test the others only once.
     const auto targets = marcher::simd_available_targets();
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     REQUIRE(marcher::simd_force_target(targets.back()));
     CHECK(marcher::simd_available_targets() == targets);
     CHECK(marcher::simd_target_name() == targets.back()); // still forced
@@ -124,7 +117,7 @@ TEST_CASE("simd_available_targets lists every target while one is forced", "[sim
 }
 
 TEST_CASE("every vectorised primitive equals evaluate() bit for bit on every target", "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto points = random_points(2000, 2.0f, 7);
     for (const char* prim : kPrimitives)
         for (const char* xf : kTransforms) {
@@ -140,7 +133,7 @@ TEST_CASE("every vectorised primitive equals evaluate() bit for bit on every tar
 
 TEST_CASE("hard and smooth CSG equal evaluate() bit for bit, leaves included, on every target",
           "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto points = random_points(2000, 1.5f, 11);
     for (const char* op : {"union", "intersection", "difference", "smooth_union",
                            "smooth_intersection", "smooth_difference"}) {
@@ -162,7 +155,7 @@ TEST_CASE("hard and smooth CSG equal evaluate() bit for bit, leaves included, on
 
 TEST_CASE("bounding spheres skip for whole vectors and for some lanes exactly as evaluate()",
           "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     // Spheres far apart: a vector of nearby points skips the far ones whole; points spread
     // between them skip some lanes only. A nested union exercises nested pending skips.
     const std::string surfaces = R"([
@@ -192,7 +185,7 @@ TEST_CASE("bounding spheres skip for whole vectors and for some lanes exactly as
 
 TEST_CASE("function surfaces equal evaluate() bit for bit on every target, in and around the ball",
           "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     // functions.json's expressions, and one with every other vectorised op.
     const char* exprs[] = {
         "length(length(x, z) - 1, y) - 0.25",
@@ -221,7 +214,7 @@ TEST_CASE("function surfaces equal evaluate() bit for bit on every target, in an
 }
 
 TEST_CASE("abs keeps glm's -0: a function that divides by abs(y) at y = -0", "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto prog = test::compile_text(test::scene_json(
         R"js([{"type": "function", "sdf": "length(x, y, z) - 1 + 0.001 * max(1 / abs(y), -5)",
                "lipschitz": 2, "bound": {"radius": 1.1}, "material": "white"}])js"));
@@ -236,7 +229,7 @@ TEST_CASE("abs keeps glm's -0: a function that divides by abs(y) at y = -0", "[s
 
 TEST_CASE("NaN distances take the scalar code's paths: the union's NaN rule, bounds, CSG",
           "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     // A function that is NaN on a slab of its ball (bvh_test.cpp's field), alone, intersected
     // with a sphere, and among bounded union operands.
     const std::string nan_fn =
@@ -276,7 +269,7 @@ TEST_CASE("programs with an opcode not yet vectorised are left to eval_batch, an
 
 TEST_CASE("every shipped scene renders the same image with and without the SIMD interpreter",
           "[simd]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     // The precise preset (its march through the SIMD interpreter, its normals by AD), and
     // central-difference normals (their six probes through it too).
     marcher::MarchParams central = marcher::precise_preset().march;

@@ -10,6 +10,7 @@
 #include "marcher/trace_batch.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/simd_targets.h"
 #include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
@@ -22,17 +23,6 @@
 #include <vector>
 
 namespace {
-
-struct TargetGuard {
-    ~TargetGuard() {
-        marcher::simd_force_target("");
-        marcher::set_simd_enabled(true);
-    }
-};
-
-bool same(float a, float b) {
-    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
-}
 
 // The rays of a 24x16 frame at 2 samples per pixel, and 300 from random origins in the
 // scene's neighbourhood in random directions.
@@ -82,8 +72,9 @@ int lanes_against_march(const marcher::Program& prog, const marcher::MarchParams
         bool ok = tr.hit == h.hit && tr.steps == h.steps;
         if (ok && h.hit) {
             const marcher::Hit& g = hits[i];
-            ok = same(g.t, h.t) && g.steps == h.steps && g.leaf == h.leaf && same(g.d, h.d) &&
-                 same(g.t_out, h.t_out) && same(g.d_out, h.d_out);
+            ok = test::same_bits(g.t, h.t) && g.steps == h.steps && g.leaf == h.leaf &&
+                 test::same_bits(g.d, h.d) && test::same_bits(g.t_out, h.t_out) &&
+                 test::same_bits(g.d_out, h.d_out);
         }
         if (!ok && ++bad <= 3) {
             CAPTURE(i, tr.hit, h.hit, tr.steps, h.steps, hits[i].t, h.t);
@@ -150,7 +141,7 @@ std::vector<Setting> settings() {
 
 TEST_CASE("the lanes' march equals march() bit for bit on every target, tracer and setting",
           "[simd][march]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     marcher::simd_force_target(""); // listed before any is forced: a forced one lists itself
     const std::vector<std::string> targets = marcher::simd_available_targets();
     REQUIRE(!targets.empty());
@@ -217,7 +208,7 @@ TEST_CASE("scripted distances: NaN, infinities, -0, inside, unresolvable steps, 
     // Each lane is fed its own sequence of distances (the SDF replaced by a script), and its
     // march is compared with MarchState::step fed the same sequence: every branch of the step
     // rule, in every lane position, whatever distances the scenes happen to produce.
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     marcher::simd_force_target("");
     const std::vector<std::string> targets = marcher::simd_available_targets();
     const float nan = NAN, inf = INFINITY;
@@ -285,8 +276,9 @@ TEST_CASE("scripted distances: NaN, infinities, -0, inside, unresolvable steps, 
                     bool ok = out[size_t(r)].hit == w.hit &&
                               out[size_t(r)].steps == want_steps[size_t(r)];
                     if (ok && w.hit)
-                        ok = same(g.t, w.t) && g.steps == w.steps && g.leaf == w.leaf &&
-                             same(g.d, w.d) && same(g.t_out, w.t_out) && same(g.d_out, w.d_out);
+                        ok = test::same_bits(g.t, w.t) && g.steps == w.steps && g.leaf == w.leaf &&
+                             test::same_bits(g.d, w.d) && test::same_bits(g.t_out, w.t_out) &&
+                             test::same_bits(g.d_out, w.d_out);
                     if (!ok && ++bad <= 3) {
                         CAPTURE(target, st.name, far, r, out[size_t(r)].steps,
                                 want_steps[size_t(r)]);
@@ -304,7 +296,7 @@ TEST_CASE("a hierarchy's program marches the same with the lanes as without, vis
     // 12 top-level spheres: a BvhUnion (distances by eval_batch.h, which counts the hierarchy's
     // visits) and the clipping regions' hierarchy fallback; trace_batch with the lanes (every
     // target) against trace_batch without them (MARCHLAB_SIMD off), every Trace field.
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     std::string surfaces = "[";
     for (int i = 0; i < 12; ++i)
         surfaces +=
@@ -335,11 +327,13 @@ TEST_CASE("a hierarchy's program marches the same with the lanes as without, vis
         int bad = 0;
         for (size_t i = 0; i < rays.size(); ++i) {
             const marcher::Trace &a = base[i], &b = lanes[i];
-            const bool ok = a.hit == b.hit && same(a.t, b.t) && a.steps == b.steps &&
-                            a.bvh_visits == b.bvh_visits && a.leaf == b.leaf &&
-                            same(a.normal.x, b.normal.x) && same(a.normal.y, b.normal.y) &&
-                            same(a.normal.z, b.normal.z) && same(a.color.x, b.color.x) &&
-                            same(a.color.y, b.color.y) && same(a.color.z, b.color.z);
+            const bool ok =
+                a.hit == b.hit && test::same_bits(a.t, b.t) && a.steps == b.steps &&
+                a.bvh_visits == b.bvh_visits && a.leaf == b.leaf &&
+                test::same_bits(a.normal.x, b.normal.x) &&
+                test::same_bits(a.normal.y, b.normal.y) &&
+                test::same_bits(a.normal.z, b.normal.z) && test::same_bits(a.color.x, b.color.x) &&
+                test::same_bits(a.color.y, b.color.y) && test::same_bits(a.color.z, b.color.z);
             if (!ok && ++bad <= 3) {
                 CAPTURE(target, i, a.steps, b.steps, a.bvh_visits, b.bvh_visits, a.t, b.t);
                 FAIL_CHECK("trace_batch with the lanes differs");

@@ -1,0 +1,25 @@
+// What the SIMD tests share: a guard that restores the CPU's best Highway target and the SIMD
+// switch when a case ends, passed or not, and the bitwise float comparison they hold the SIMD
+// code to.
+#pragma once
+
+#include "marcher/simd_eval.h"
+
+#include <bit>
+#include <cstdint>
+
+namespace test {
+
+struct SimdTargetGuard {
+    ~SimdTargetGuard() {
+        marcher::simd_force_target("");
+        marcher::set_simd_enabled(true);
+    }
+};
+
+// Equal bits: -0 against +0 and any two NaNs of other payloads differ.
+inline bool same_bits(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
+
+} // namespace test
