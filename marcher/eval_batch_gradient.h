@@ -23,9 +23,10 @@ inline void leaf_gradient_lanes(const Program& prog, const Instr& in, int index,
                                 const PointBatch& pts, int n, float* __restrict v,
                                 float* __restrict gx, float* __restrict gy, float* __restrict gz,
                                 int* __restrict tag) {
-    // Sphere, Box and Plane in SIMD lanes where SIMD is on (the same bits)
-    if constexpr (op == Op::Sphere || op == Op::Box || op == Op::Plane)
-        if (simd_leaf_gradient(in, index, pts, n, v, gx, gy, gz, tag)) return;
+    // Sphere, Box, Plane and the displaced spheres in SIMD lanes where SIMD is on (the same bits)
+    if constexpr (op == Op::Sphere || op == Op::Box || op == Op::Plane ||
+                  op == Op::PerturbedSphere || op == Op::PerlinSphere)
+        if (simd_leaf_gradient(prog, in, index, pts, n, v, gx, gy, gz, tag)) return;
     if (in.translate_only) {
         const glm::vec3 o = in.xf.origin;
         for (int i = 0; i < n; ++i) {

@@ -37,8 +37,8 @@ std::string simd_description(const Program&) {
     return "eval_batch (built without Highway)";
 }
 
-bool simd_leaf_gradient(const Instr&, int, const PointBatch&, int, float*, float*, float*, float*,
-                        int*) {
+bool simd_leaf_gradient(const Program&, const Instr&, int, const PointBatch&, int, float*, float*,
+                        float*, float*, int*) {
     return false; // eval_batch_gradient.h's lane loop
 }
 

@@ -8,19 +8,23 @@
 // every target (tests/marcher/simd_gradient_test.cpp). Dispatch follows simd_eval.h's target
 // choice and switch (MARCHLAB_SIMD=off keeps the lane loop).
 //
-// Covered: Sphere, Box and Plane, in both leaf frames. Others return false, and the caller
-// keeps its loop.
+// Covered: Sphere, Box, Plane and the displaced spheres (PerturbedSphere: the sines of
+// noise.h's noise_sin_quadrant; PerlinSphere: perlin and fbm, the permutation gathered from an
+// int32 copy of the program's table, hence the Program), in both leaf frames. A displaced
+// sphere's noise is computed for a vector only where one of its lanes is within the cut of
+// eval.h's eval_local, both sides selected per lane. Others return false, and the caller keeps
+// its loop.
 #pragma once
 
 #include "marcher/eval_batch.h"
 
 namespace marcher {
 
-// For lanes i < n: v[i] (the leaf's distance), g[i] (its world-space gradient) and tag[i] =
-// index, as eval_batch_gradient.h's leaf_gradient_lanes writes them; lanes at n and beyond
-// are neither read nor written. Returns false, writing nothing, where the op is not covered
-// or SIMD is off.
-bool simd_leaf_gradient(const Instr& in, int index, const PointBatch& pts, int n, float* v,
-                        float* gx, float* gy, float* gz, int* tag);
+// For lanes i < n of prog's instruction `in`: v[i] (the leaf's distance), g[i] (its world-space
+// gradient) and tag[i] = index, as eval_batch_gradient.h's leaf_gradient_lanes writes them; lanes
+// at n and beyond are neither read nor written. Returns false, writing nothing, where the op is not
+// covered or SIMD is off.
+bool simd_leaf_gradient(const Program& prog, const Instr& in, int index, const PointBatch& pts,
+                        int n, float* v, float* gx, float* gy, float* gz, int* tag);
 
 } // namespace marcher

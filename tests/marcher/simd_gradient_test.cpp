@@ -1,15 +1,20 @@
 // marcher/simd_gradient.h: the leaves' distances and AD gradients in SIMD lanes equal the scalar
 // Dual code's (evaluate_with_gradient) bit for bit on every Highway target this CPU runs, at
 // random points and at the kinks where dual.h's conventions decide (abs at 0, a box's faces,
-// edges and centre, a sphere's centre), in both leaf frames and through whole programs.
+// edges and centre, a sphere's centre; a displaced sphere's noise cut), in both leaf frames and
+// through whole programs (scenes/displacement.json among them).
 #include "marcher/eval_batch_gradient.h"
 #include "marcher/eval_gradient.h"
+#include "marcher/preset.h"
 #include "marcher/simd_eval.h"
 #include "marcher/simd_gradient.h"
+#include "scenes/loader.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <random>
@@ -74,6 +79,30 @@ std::vector<glm::vec3> points_around(glm::vec3 centre) {
     return pts;
 }
 
+// Points around a displaced sphere of world radius `radius` whose noise reaches `reach` (world
+// units): inside, in the shell, across the cut at radius + 2 reach where the noise is no longer
+// evaluated, far beyond, and the centre, shuffled so that vectors mix lanes on both sides of
+// the cut (and lanes far enough out that their lattice cell overflows an int).
+std::vector<glm::vec3> points_displaced(glm::vec3 centre, float radius, float reach) {
+    std::vector<glm::vec3> pts;
+    std::mt19937 rng(23);
+    std::normal_distribution<float> gauss;
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const auto dir = [&] {
+        const glm::vec3 d(gauss(rng), gauss(rng), gauss(rng));
+        return d / glm::length(d);
+    };
+    const float cut = radius + 2.0f * reach;
+    for (int i = 0; i < 600; ++i) pts.push_back(centre + dir() * (u(rng) * (cut + 2.0f * reach)));
+    for (int i = 0; i < 200; ++i) // within 1 % of the cut
+        pts.push_back(centre + dir() * (cut * (0.99f + 0.02f * u(rng))));
+    for (int i = 0; i < 100; ++i) pts.push_back(centre + dir() * (cut + 10.0f * u(rng)));
+    for (const float far : {1e3f, 1e6f, 1e10f}) pts.push_back(centre + dir() * far);
+    pts.push_back(centre);
+    std::shuffle(pts.begin(), pts.end(), rng);
+    return pts;
+}
+
 } // namespace
 
 TEST_CASE("leaf gradients in SIMD lanes equal the scalar Dual code's on every target",
@@ -101,6 +130,76 @@ TEST_CASE("leaf gradients in SIMD lanes equal the scalar Dual code's on every ta
                     CAPTURE(leaf, xf, target, n);
                     CHECK(mismatches(*prog, pts, n) == 0);
                 }
+        }
+}
+
+TEST_CASE("displaced spheres' gradients in SIMD lanes equal the scalar Dual code's on every "
+          "target",
+          "[simd][gradient]") {
+    TargetGuard guard;
+    marcher::simd_force_target("");
+    const std::vector<std::string> targets = marcher::simd_available_targets();
+    struct Leaf {
+        std::string json;
+        float radius, reach; // local units
+    };
+    const float kBound = 2.4494898f; // sdf_procedural.h's kPerlinBound
+    const Leaf leaves[] = {
+        {R"("type": "perturbed_sphere", "radius": 1.0, "amplitude": 0.12, "frequency": 10, "phase": 0)",
+         1.0f, 0.12f},
+        {R"("type": "perturbed_sphere", "radius": 0.5, "amplitude": -0.2, "frequency": 3, "phase": 0.7)",
+         0.5f, 0.2f},
+        {R"("type": "perturbed_sphere", "radius": 2.0, "amplitude": 0.05, "frequency": 25, "phase": 1.3)",
+         2.0f, 0.05f},
+        {R"("type": "perlin_sphere", "radius": 1.0, "amplitude": 0.15, "frequency": 3, "octaves": 4)",
+         1.0f, 0.15f * kBound},
+        {R"("type": "perlin_sphere", "radius": 0.6, "amplitude": -0.3, "frequency": 1.5, "octaves": 1)",
+         0.6f, 0.3f * kBound},
+        {R"("type": "perlin_sphere", "radius": 1.5, "amplitude": 0.08, "frequency": 7, "octaves": 6)",
+         1.5f, 0.08f * kBound},
+        {R"("type": "perlin_sphere", "radius": 0.8, "amplitude": 0.1, "frequency": 2, "octaves": 2)",
+         0.8f, 0.1f * kBound}};
+    struct Frame {
+        const char* json;
+        float scale;
+    };
+    const Frame frames[] = {
+        {R"("translate": [0.2, -0.1, -2])", 1.0f},
+        {R"("translate": [0.2, -0.1, -2], "rotate": [30, 45, 10], "scale": 1.7)", 1.7f}};
+    for (const Leaf& leaf : leaves)
+        for (const Frame& xf : frames) {
+            const std::string json =
+                "[{" + leaf.json + R"(, "material": "phong", "transform": {)" + xf.json + "}}]";
+            const auto prog = test::compile_surfaces(json);
+            const std::vector<glm::vec3> pts = points_displaced(
+                glm::vec3(0.2f, -0.1f, -2.0f), leaf.radius * xf.scale, leaf.reach * xf.scale);
+            for (const std::string& target : targets)
+                for (const int n : {1, 5, 16, 17, 64}) {
+                    REQUIRE(marcher::simd_force_target(target));
+                    CAPTURE(leaf.json, xf.json, target, n);
+                    CHECK(mismatches(*prog, pts, n) == 0);
+                }
+        }
+}
+
+TEST_CASE("the displacement scene keeps the batched gradients' bits", "[simd][gradient]") {
+    // scenes/displacement.json as marchlab renders it (the precise preset's compile options):
+    // both displaced spheres inside the interpreter, on every target
+    TargetGuard guard;
+    const scene::Scene scn =
+        scene::load_scene(std::string(test::kSourceDir) + "/scenes/displacement.json");
+    const auto prog = marcher::compile(scn, marcher::precise_preset().compile);
+    std::vector<glm::vec3> pts = points_displaced(glm::vec3(-1.25f, 0.0f, 0.0f), 1.0f, 0.12f);
+    const std::vector<glm::vec3> right =
+        points_displaced(glm::vec3(1.25f, 0.0f, 0.0f), 1.0f, 0.15f * 2.4494898f);
+    pts.insert(pts.end(), right.begin(), right.end());
+    std::shuffle(pts.begin(), pts.end(), std::mt19937(5));
+    marcher::simd_force_target("");
+    for (const std::string& target : marcher::simd_available_targets())
+        for (const int n : {17, 64}) {
+            REQUIRE(marcher::simd_force_target(target));
+            CAPTURE(target, n);
+            CHECK(mismatches(*prog, pts, n) == 0);
         }
 }
 
@@ -137,8 +236,8 @@ TEST_CASE("leaves without a SIMD gradient are left to the lane loop", "[simd][gr
     for (int c = 0; c < prog->count; ++c)
         if (prog->code[c].op == marcher::Op::CappedCylinder) leaf = c;
     REQUIRE(leaf >= 0);
-    CHECK(!marcher::simd_leaf_gradient(prog->code[leaf], leaf, pts, 4, v, g, g, g, tag));
+    CHECK(!marcher::simd_leaf_gradient(*prog, prog->code[leaf], leaf, pts, 4, v, g, g, g, tag));
     marcher::set_simd_enabled(false); // and none at all with SIMD off
     for (int c = 0; c < prog->count; ++c)
-        CHECK(!marcher::simd_leaf_gradient(prog->code[c], c, pts, 4, v, g, g, g, tag));
+        CHECK(!marcher::simd_leaf_gradient(*prog, prog->code[c], c, pts, 4, v, g, g, g, tag));
 }
