@@ -10,6 +10,7 @@
 #include "marcher/simd_gradient.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/simd_targets.h"
 #include "tests/support/test_paths.h"
 
 #include <catch2/catch.hpp>
@@ -22,17 +23,6 @@
 #include <vector>
 
 namespace {
-
-struct TargetGuard {
-    ~TargetGuard() {
-        marcher::simd_force_target("");
-        marcher::set_simd_enabled(true);
-    }
-};
-
-bool same(float a, float b) {
-    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
-}
 
 // Points in batches of n through evaluate_batch_with_gradient against evaluate_with_gradient;
 // returns the points whose value, gradient or leaf differ in any bit.
@@ -51,8 +41,9 @@ int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& point
             const glm::vec3 p = points[first + size_t(i)];
             const marcher::GradSample want = marcher::evaluate_with_gradient(prog, p);
             const marcher::GradSample& g = got[i];
-            if (same(g.d, want.d) && same(g.grad.x, want.grad.x) && same(g.grad.y, want.grad.y) &&
-                same(g.grad.z, want.grad.z) && g.leaf == want.leaf)
+            if (test::same_bits(g.d, want.d) && test::same_bits(g.grad.x, want.grad.x) &&
+                test::same_bits(g.grad.y, want.grad.y) && test::same_bits(g.grad.z, want.grad.z) &&
+                g.leaf == want.leaf)
                 continue;
             if (++bad <= 3) {
                 CAPTURE(p.x, p.y, p.z, g.d, want.d, g.grad.x, want.grad.x, g.grad.y, want.grad.y,
@@ -107,7 +98,7 @@ std::vector<glm::vec3> points_displaced(glm::vec3 centre, float radius, float re
 
 TEST_CASE("leaf gradients in SIMD lanes equal the scalar Dual code's on every target",
           "[simd][gradient]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     marcher::simd_force_target("");
     const std::vector<std::string> targets = marcher::simd_available_targets();
     // each leaf translated only, and rotated and scaled (the full similarity's 3x3 product and
@@ -136,7 +127,7 @@ TEST_CASE("leaf gradients in SIMD lanes equal the scalar Dual code's on every ta
 TEST_CASE("displaced spheres' gradients in SIMD lanes equal the scalar Dual code's on every "
           "target",
           "[simd][gradient]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     marcher::simd_force_target("");
     const std::vector<std::string> targets = marcher::simd_available_targets();
     struct Leaf {
@@ -185,7 +176,7 @@ TEST_CASE("displaced spheres' gradients in SIMD lanes equal the scalar Dual code
 TEST_CASE("the displacement scene keeps the batched gradients' bits", "[simd][gradient]") {
     // scenes/displacement.json as marchlab renders it (the precise preset's compile options):
     // both displaced spheres inside the interpreter, on every target
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const scene::Scene scn =
         scene::load_scene(std::string(test::kSourceDir) + "/scenes/displacement.json");
     const auto prog = marcher::compile(scn, marcher::precise_preset().compile);
@@ -207,7 +198,7 @@ TEST_CASE("whole programs of boxes, spheres and planes keep the batched gradient
           "[simd][gradient]") {
     // CSG over the covered leaves (hard and smooth, bounds guarding them): the SIMD leaves
     // inside eval_batch_gradient.h's interpreter, against the scalar one.
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto prog = test::compile_surfaces(R"([
       {"type": "smooth_union", "k": 0.2, "material": "phong", "children": [
         {"type": "box", "half_extents": [0.3, 0.3, 0.3], "transform": {"translate": [0, 0, -2], "rotate": [20, 30, 0]}},
@@ -226,7 +217,7 @@ TEST_CASE("whole programs of boxes, spheres and planes keep the batched gradient
 }
 
 TEST_CASE("leaves without a SIMD gradient are left to the lane loop", "[simd][gradient]") {
-    TargetGuard guard;
+    test::SimdTargetGuard guard;
     const auto prog = test::compile_surfaces(
         R"([{"type": "capped_cylinder", "radius": 0.2, "height": 1.2, "material": "phong"}])");
     marcher::PointBatch pts{};
