@@ -126,14 +126,19 @@ struct Context {
     explicit Context(const Program& p) : prog(p) {}
     const Program& prog;
     bool perm_built = false;
-    HWY_ALIGN std::int32_t perm[512];
+    HWY_ALIGN std::int32_t pairs[512];
 
-    const std::int32_t* perm32() {
+    // Entry i is perm[i] | perm[i + 1] << 16 (0 past the end): one gather fetches the two
+    // neighbours that every level of perlin's hash reads (perm[h] and perm[h + 1]).
+    const std::int32_t* perm_pairs() {
         if (!perm_built) {
-            for (int i = 0; i < 512; ++i) perm[i] = prog.noise.perm[i];
+            const unsigned char* perm = prog.noise.perm;
+            for (int i = 0; i < 512; ++i)
+                pairs[i] =
+                    std::int32_t(perm[i]) | (i + 1 < 512 ? std::int32_t(perm[i + 1]) << 16 : 0);
             perm_built = true;
         }
-        return perm;
+        return pairs;
     }
 };
 
@@ -170,12 +175,13 @@ HWY_INLINE VF perlin_grad_dot(VI h, VF x, VF y, VF z) {
     return hn::IfThenElse(neg_u, hn::Neg(u), u) + hn::IfThenElse(neg_v, hn::Neg(v), v);
 }
 
-// noise.h's perlin: the lattice cell's eight corner hashes by gathers from the permutation.
-HWY_NOINLINE VF perlin(const std::int32_t* perm, P3 p) {
+// noise.h's perlin: the lattice cell's eight corner hashes by gathers from the permutation,
+// two neighbours a gather (Context::perm_pairs): seven gathers where one a value took fourteen.
+HWY_NOINLINE VF perlin(const std::int32_t* pairs, P3 p) {
     const DI di;
     const VF flx = hn::Floor(p.x), fly = hn::Floor(p.y), flz = hn::Floor(p.z);
     const VF fx = p.x - flx, fy = p.y - fly, fz = p.z - flz;
-    const VI m255 = hn::Set(di, 255), one = hn::Set(di, 1);
+    const VI m255 = hn::Set(di, 255), low16 = hn::Set(di, 0xFFFF);
     // The scalar targets (SCALAR, EMU128) convert with static_cast, undefined (and fatal under
     // UBSan) for a NaN or |x| >= 2^31, which lanes whose value is discarded may hold (a Noise op's
     // NaN lanes, a function's unused projection of the origin): those convert 0 instead. The vector
@@ -186,33 +192,42 @@ HWY_NOINLINE VF perlin(const std::int32_t* perm, P3 p) {
 #endif
         return hn::And(hn::ConvertTo(di, fl), m255);
     };
+    // perm[h] and perm[h + 1]
+    const auto pair = [&](VI h, VI& at, VI& next) {
+        const VI g = gather(pairs, h);
+        at = hn::And(g, low16), next = hn::ShiftRight<16>(g);
+    };
     const VI X = cell(flx), Y = cell(fly), Z = cell(flz);
     const VF u = perlin_fade(fx), v = perlin_fade(fy), w = perlin_fade(fz);
-    const VI A = gather(perm, X) + Y, B = gather(perm, X + one) + Y;
-    const VI AA = gather(perm, A) + Z, AB = gather(perm, A + one) + Z;
-    const VI BA = gather(perm, B) + Z, BB = gather(perm, B + one) + Z;
+    VI pX, pX1, pA, pA1, pB, pB1;
+    pair(X, pX, pX1);
+    const VI A = pX + Y, B = pX1 + Y;
+    pair(A, pA, pA1), pair(B, pB, pB1);
+    const VI AA = pA + Z, AB = pA1 + Z, BA = pB + Z, BB = pB1 + Z;
+    VI hAA, hAA1, hAB, hAB1, hBA, hBA1, hBB, hBB1;
+    pair(AA, hAA, hAA1), pair(AB, hAB, hAB1), pair(BA, hBA, hBA1), pair(BB, hBB, hBB1);
     const VF x0 = fx, x1 = fx - S(1.0f);
     const VF y0 = fy, y1 = fy - S(1.0f);
     const VF z0 = fz, z1 = fz - S(1.0f);
-    const VF n000 = perlin_grad_dot(gather(perm, AA), x0, y0, z0);
-    const VF n100 = perlin_grad_dot(gather(perm, BA), x1, y0, z0);
-    const VF n010 = perlin_grad_dot(gather(perm, AB), x0, y1, z0);
-    const VF n110 = perlin_grad_dot(gather(perm, BB), x1, y1, z0);
-    const VF n001 = perlin_grad_dot(gather(perm, AA + one), x0, y0, z1);
-    const VF n101 = perlin_grad_dot(gather(perm, BA + one), x1, y0, z1);
-    const VF n011 = perlin_grad_dot(gather(perm, AB + one), x0, y1, z1);
-    const VF n111 = perlin_grad_dot(gather(perm, BB + one), x1, y1, z1);
+    const VF n000 = perlin_grad_dot(hAA, x0, y0, z0);
+    const VF n100 = perlin_grad_dot(hBA, x1, y0, z0);
+    const VF n010 = perlin_grad_dot(hAB, x0, y1, z0);
+    const VF n110 = perlin_grad_dot(hBB, x1, y1, z0);
+    const VF n001 = perlin_grad_dot(hAA1, x0, y0, z1);
+    const VF n101 = perlin_grad_dot(hBA1, x1, y0, z1);
+    const VF n011 = perlin_grad_dot(hAB1, x0, y1, z1);
+    const VF n111 = perlin_grad_dot(hBB1, x1, y1, z1);
     const VF nx00 = perlin_lerp(u, n000, n100), nx10 = perlin_lerp(u, n010, n110);
     const VF nx01 = perlin_lerp(u, n001, n101), nx11 = perlin_lerp(u, n011, n111);
     return perlin_lerp(w, perlin_lerp(v, nx00, nx10), perlin_lerp(v, nx01, nx11));
 }
 
 // noise.h's fbm with lacunarity 2 and gain 1/2, as sdPerlinSphere calls it.
-HWY_INLINE VF fbm(const std::int32_t* perm, P3 p, int octaves) {
+HWY_INLINE VF fbm(const std::int32_t* pairs, P3 p, int octaves) {
     VF sum = hn::Zero(DF());
     float norm = 0.0f, amp = 1.0f, freq = 1.0f;
     for (int i = 0; i < (octaves < 1 ? 1 : octaves); ++i) {
-        sum = sum + S(amp) * perlin(perm, {S(freq) * p.x, S(freq) * p.y, S(freq) * p.z});
+        sum = sum + S(amp) * perlin(pairs, {S(freq) * p.x, S(freq) * p.y, S(freq) * p.z});
         norm += glm::abs(amp);
         amp *= 0.5f;
         freq *= 2.0f;
@@ -274,7 +289,7 @@ HWY_INLINE VF expr_apply(Context& ctx, ExprOp op, VF a, VF b, VF c) {
         const VF limit = S(2147483648.0f);
         const MF in_range =
             hn::And(hn::And(hn::Abs(a) < limit, hn::Abs(b) < limit), hn::Abs(c) < limit);
-        return hn::IfThenElse(in_range, perlin(ctx.perm32(), {a, b, c}), S(NAN));
+        return hn::IfThenElse(in_range, perlin(ctx.perm_pairs(), {a, b, c}), S(NAN));
     }
     default: // the leaves; the transcendental ops never reach here (simd_covers)
         return a;
@@ -350,7 +365,7 @@ HWY_INLINE VF local_sdf(Context& ctx, const Instr& in, P3 p, MF valid) {
         VF v = hn::Zero(DF());
         if (!hn::AllTrue(DF(), hn::Or(far, hn::Not(valid)))) {
             const P3 q{S(a.z) * p.x, S(a.z) * p.y, S(a.z) * p.z};
-            const VF noise = S(a.y) * fbm(ctx.perm32(), q, int(a.w));
+            const VF noise = S(a.y) * fbm(ctx.perm_pairs(), q, int(a.w));
             v = hn::IfThenElse(far, hn::Zero(DF()), (len - S(a.x)) + noise);
         }
         return displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
