@@ -15,7 +15,8 @@
 
 #include <hwy/highway.h>
 
-#include "marcher/simd_ops.h" // per target: the types, S(), gmin, gmax, gabs, len3, dot3
+#include "marcher/simd_noise.h" // per target: perlin's cell and corner hashes
+#include "marcher/simd_ops.h"   // per target: the types, S(), gmin, gmax, gabs, len3, dot3
 
 HWY_BEFORE_NAMESPACE();
 namespace marcher {
@@ -125,26 +126,10 @@ HWY_INLINE VF displaced_bound(VF len, float radius, float reach, VF v, float inv
 struct Context {
     explicit Context(const Program& p) : prog(p) {}
     const Program& prog;
-    bool perm_built = false;
-    HWY_ALIGN std::int32_t pairs[512];
+    PermPairs pairs{prog.noise};
 
-    // Entry i is perm[i] | perm[i + 1] << 16 (0 past the end): one gather fetches the two
-    // neighbours that every level of perlin's hash reads (perm[h] and perm[h + 1]).
-    const std::int32_t* perm_pairs() {
-        if (!perm_built) {
-            const unsigned char* perm = prog.noise.perm;
-            for (int i = 0; i < 512; ++i)
-                pairs[i] =
-                    std::int32_t(perm[i]) | (i + 1 < 512 ? std::int32_t(perm[i + 1]) << 16 : 0);
-            perm_built = true;
-        }
-        return pairs;
-    }
+    const std::int32_t* perm_pairs() { return pairs.get(); }
 };
-
-HWY_INLINE VI gather(const std::int32_t* table, VI index) {
-    return hn::GatherIndex(DI(), table, index);
-}
 
 // noise.h's perlin_fade and perlin_lerp.
 HWY_INLINE VF perlin_fade(VF t) {
@@ -175,48 +160,24 @@ HWY_INLINE VF perlin_grad_dot(VI h, VF x, VF y, VF z) {
     return hn::IfThenElse(neg_u, hn::Neg(u), u) + hn::IfThenElse(neg_v, hn::Neg(v), v);
 }
 
-// noise.h's perlin: the lattice cell's eight corner hashes by gathers from the permutation,
-// two neighbours a gather (Context::perm_pairs): seven gathers where one a value took fourteen.
+// noise.h's perlin: the corner hashes from simd_noise.h, the rest in floats.
 HWY_NOINLINE VF perlin(const std::int32_t* pairs, P3 p) {
-    const DI di;
     const VF flx = hn::Floor(p.x), fly = hn::Floor(p.y), flz = hn::Floor(p.z);
     const VF fx = p.x - flx, fy = p.y - fly, fz = p.z - flz;
-    const VI m255 = hn::Set(di, 255), low16 = hn::Set(di, 0xFFFF);
-    // The scalar targets (SCALAR, EMU128) convert with static_cast, undefined (and fatal under
-    // UBSan) for a NaN or |x| >= 2^31, which lanes whose value is discarded may hold (a Noise op's
-    // NaN lanes, a function's unused projection of the origin): those convert 0 instead. The vector
-    // targets' conversions are defined for every input, and cost nothing extra.
-    const auto cell = [&](VF fl) {
-#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
-        fl = hn::IfThenElseZero(gabs(fl) < S(2147483648.0f), fl);
-#endif
-        return hn::And(hn::ConvertTo(di, fl), m255);
-    };
-    // perm[h] and perm[h + 1]
-    const auto pair = [&](VI h, VI& at, VI& next) {
-        const VI g = gather(pairs, h);
-        at = hn::And(g, low16), next = hn::ShiftRight<16>(g);
-    };
-    const VI X = cell(flx), Y = cell(fly), Z = cell(flz);
+    const CornerHashes c =
+        perlin_hashes(pairs, perlin_cell(flx), perlin_cell(fly), perlin_cell(flz));
     const VF u = perlin_fade(fx), v = perlin_fade(fy), w = perlin_fade(fz);
-    VI pX, pX1, pA, pA1, pB, pB1;
-    pair(X, pX, pX1);
-    const VI A = pX + Y, B = pX1 + Y;
-    pair(A, pA, pA1), pair(B, pB, pB1);
-    const VI AA = pA + Z, AB = pA1 + Z, BA = pB + Z, BB = pB1 + Z;
-    VI hAA, hAA1, hAB, hAB1, hBA, hBA1, hBB, hBB1;
-    pair(AA, hAA, hAA1), pair(AB, hAB, hAB1), pair(BA, hBA, hBA1), pair(BB, hBB, hBB1);
     const VF x0 = fx, x1 = fx - S(1.0f);
     const VF y0 = fy, y1 = fy - S(1.0f);
     const VF z0 = fz, z1 = fz - S(1.0f);
-    const VF n000 = perlin_grad_dot(hAA, x0, y0, z0);
-    const VF n100 = perlin_grad_dot(hBA, x1, y0, z0);
-    const VF n010 = perlin_grad_dot(hAB, x0, y1, z0);
-    const VF n110 = perlin_grad_dot(hBB, x1, y1, z0);
-    const VF n001 = perlin_grad_dot(hAA1, x0, y0, z1);
-    const VF n101 = perlin_grad_dot(hBA1, x1, y0, z1);
-    const VF n011 = perlin_grad_dot(hAB1, x0, y1, z1);
-    const VF n111 = perlin_grad_dot(hBB1, x1, y1, z1);
+    const VF n000 = perlin_grad_dot(c.h[0], x0, y0, z0);
+    const VF n100 = perlin_grad_dot(c.h[1], x1, y0, z0);
+    const VF n010 = perlin_grad_dot(c.h[2], x0, y1, z0);
+    const VF n110 = perlin_grad_dot(c.h[3], x1, y1, z0);
+    const VF n001 = perlin_grad_dot(c.h[4], x0, y0, z1);
+    const VF n101 = perlin_grad_dot(c.h[5], x1, y0, z1);
+    const VF n011 = perlin_grad_dot(c.h[6], x0, y1, z1);
+    const VF n111 = perlin_grad_dot(c.h[7], x1, y1, z1);
     const VF nx00 = perlin_lerp(u, n000, n100), nx10 = perlin_lerp(u, n010, n110);
     const VF nx01 = perlin_lerp(u, n001, n101), nx11 = perlin_lerp(u, n011, n111);
     return perlin_lerp(w, perlin_lerp(v, nx00, nx10), perlin_lerp(v, nx01, nx11));

@@ -15,7 +15,8 @@
 
 #include <hwy/highway.h>
 
-#include "marcher/simd_ops.h" // per target: the types, S(), gmin, gmax, gabs, to_leaf_frame
+#include "marcher/simd_noise.h" // per target: perlin's cell and corner hashes
+#include "marcher/simd_ops.h"   // per target: the types, S(), gmin, gmax, gabs, to_leaf_frame
 
 HWY_BEFORE_NAMESPACE();
 namespace marcher {
@@ -198,41 +199,25 @@ MARCHER_GRAD_HELPER DV perlin_grad_dot(VI h, DV x, DV y, DV z) {
             part(x.gz, y.gz, z.gz)};
 }
 
-HWY_INLINE VI gather(const std::int32_t* table, VI index) {
-    return hn::GatherIndex(DI(), table, index);
-}
-
-// noise.h's perlin<DualVec3>: the cell and the hashes from the value (simd_eval.cpp's gathers),
+// noise.h's perlin<DualVec3>: the cell and the corner hashes from the value (simd_noise.h),
 // the fractional position, fades, corner values and lerps as Duals.
-HWY_NOINLINE DV perlin(const std::int32_t* perm, DV3 p) {
-    const DI di;
+HWY_NOINLINE DV perlin(const std::int32_t* pairs, DV3 p) {
     const VF flx = hn::Floor(p.x.v), fly = hn::Floor(p.y.v), flz = hn::Floor(p.z.v);
     const DV fx = sub(p.x, flx), fy = sub(p.y, fly), fz = sub(p.z, flz);
-    const VI m255 = hn::Set(di, 255), one = hn::Set(di, 1);
-    // As in simd_eval.cpp: the one-lane targets' conversion is a static_cast, undefined for a
-    // NaN or |x| >= 2^31, which lanes cut off from the noise (their value discarded) may hold.
-    const auto cell = [&](VF fl) {
-#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
-        fl = hn::IfThenElseZero(gabs(fl) < S(2147483648.0f), fl);
-#endif
-        return hn::And(hn::ConvertTo(di, fl), m255);
-    };
-    const VI X = cell(flx), Y = cell(fly), Z = cell(flz);
+    const CornerHashes c =
+        perlin_hashes(pairs, perlin_cell(flx), perlin_cell(fly), perlin_cell(flz));
     const DV u = perlin_fade(fx), v = perlin_fade(fy), w = perlin_fade(fz);
-    const VI A = gather(perm, X) + Y, B = gather(perm, X + one) + Y;
-    const VI AA = gather(perm, A) + Z, AB = gather(perm, A + one) + Z;
-    const VI BA = gather(perm, B) + Z, BB = gather(perm, B + one) + Z;
     const DV x0 = fx, x1 = sub(fx, 1.0f);
     const DV y0 = fy, y1 = sub(fy, 1.0f);
     const DV z0 = fz, z1 = sub(fz, 1.0f);
-    const DV n000 = perlin_grad_dot(gather(perm, AA), x0, y0, z0);
-    const DV n100 = perlin_grad_dot(gather(perm, BA), x1, y0, z0);
-    const DV n010 = perlin_grad_dot(gather(perm, AB), x0, y1, z0);
-    const DV n110 = perlin_grad_dot(gather(perm, BB), x1, y1, z0);
-    const DV n001 = perlin_grad_dot(gather(perm, AA + one), x0, y0, z1);
-    const DV n101 = perlin_grad_dot(gather(perm, BA + one), x1, y0, z1);
-    const DV n011 = perlin_grad_dot(gather(perm, AB + one), x0, y1, z1);
-    const DV n111 = perlin_grad_dot(gather(perm, BB + one), x1, y1, z1);
+    const DV n000 = perlin_grad_dot(c.h[0], x0, y0, z0);
+    const DV n100 = perlin_grad_dot(c.h[1], x1, y0, z0);
+    const DV n010 = perlin_grad_dot(c.h[2], x0, y1, z0);
+    const DV n110 = perlin_grad_dot(c.h[3], x1, y1, z0);
+    const DV n001 = perlin_grad_dot(c.h[4], x0, y0, z1);
+    const DV n101 = perlin_grad_dot(c.h[5], x1, y0, z1);
+    const DV n011 = perlin_grad_dot(c.h[6], x0, y1, z1);
+    const DV n111 = perlin_grad_dot(c.h[7], x1, y1, z1);
     const DV nx00 = perlin_lerp(u, n000, n100), nx10 = perlin_lerp(u, n010, n110);
     const DV nx01 = perlin_lerp(u, n001, n101), nx11 = perlin_lerp(u, n011, n111);
     return perlin_lerp(w, perlin_lerp(v, nx00, nx10), perlin_lerp(v, nx01, nx11));
@@ -252,27 +237,11 @@ HWY_NOINLINE DV fbm(const std::int32_t* perm, DV3 p, int octaves) {
     return div(sum, S(norm));
 }
 
-// The int32 copy of the program's permutation that the gathers read, built at the first
-// vector that needs the noise (2 KiB, once per leaf and batch).
-struct PermTable {
-    const Program& prog;
-    bool built = false;
-    HWY_ALIGN std::int32_t perm[512];
-
-    const std::int32_t* get() {
-        if (!built) {
-            for (int i = 0; i < 512; ++i) perm[i] = prog.noise.perm[i];
-            built = true;
-        }
-        return perm;
-    }
-};
-
 // eval.h's displaced spheres: the Dual of sdPerturbedSphere or sdPerlinSphere where the
 // `len - (radius + reach) > reach` cut does not take S(0) (computed only where some live lane
 // needs it: the scalar branch, per vector), then displaced_bound.
 template <Op op>
-HWY_NOINLINE DV displaced_sdf(PermTable& table, const Instr& in, DV3 p, MF live) {
+HWY_NOINLINE DV displaced_sdf(PermPairs& table, const Instr& in, DV3 p, MF live) {
     const glm::vec4 a = in.param;
     const DV len = dlength(p);
     const float reach = op == Op::PerturbedSphere ? glm::abs(a.y) : glm::abs(a.y) * kPerlinBound;
@@ -292,7 +261,7 @@ HWY_NOINLINE DV displaced_sdf(PermTable& table, const Instr& in, DV3 p, MF live)
 }
 
 template <Op op>
-HWY_INLINE DV local_sdf(PermTable& table, const Instr& in, DV3 p, MF live) {
+HWY_INLINE DV local_sdf(PermPairs& table, const Instr& in, DV3 p, MF live) {
     const glm::vec4 a = in.param;
     if constexpr (op == Op::PerturbedSphere || op == Op::PerlinSphere)
         return displaced_sdf<op>(table, in, p, live);
@@ -312,7 +281,7 @@ void LeafLanes(const Program& prog, const Instr& in, int index, const PointBatch
     const DI di;
     const int N = int(hn::Lanes(df));
     const glm::mat3& m = in.xf.to_local;
-    PermTable table{prog};
+    PermPairs table{prog.noise};
     for (int i = 0; i < n; i += N) {
         const MF live = hn::FirstN(df, size_t(n - i));
         const P3 w{hn::MaskedLoad(live, df, pts.x + i), hn::MaskedLoad(live, df, pts.y + i),
