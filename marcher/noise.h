@@ -123,16 +123,21 @@ MARCH_HD inline S perlin_lerp(S t, S a, S b) {
 // exactly 1 at the centre); the default table's sampled extremes are about +-0.976 and its
 // standard deviation 0.27. Exactly 0 at every integer lattice point: the fractional position
 // is then exactly 0, so only corner 000 has weight, and its value is g . 0. Lipschitz constant
-// kPerlinLipschitz. Valid while |p| < 2^31 (the integer conversion), and precise while
-// frac(p) is, i.e. for |p| well below 2^23.
+// kPerlinLipschitz. Precise while frac(p) is, i.e. for |p| well below 2^23; from |p| = 2^31,
+// where the floor is no int, an axis's cell is 0 (perlin_cell).
+// The lattice cell's index along one axis, from the floor of the coordinate: floor & 255, and
+// cell 0 where the floor is not an int (NaN, |x| >= 2^31), where a cast would be undefined (x86
+// gives INT_MIN, SIMD conversions saturate). One rule for every backend (simd_noise.h).
+MARCH_HD inline int perlin_cell(float fl) {
+    return glm::abs(fl) < 2147483648.0f ? static_cast<int>(fl) & 255 : 0;
+}
+
 template <Real3 V3>
 MARCH_HD inline scalar_of<V3> perlin(const PerlinTable& t, V3 p) {
     using S = scalar_of<V3>;
     const glm::vec3 fl = glm::floor(math::value(p));
     const V3 f = p - fl;
-    const int X = static_cast<int>(fl.x) & 255;
-    const int Y = static_cast<int>(fl.y) & 255;
-    const int Z = static_cast<int>(fl.z) & 255;
+    const int X = perlin_cell(fl.x), Y = perlin_cell(fl.y), Z = perlin_cell(fl.z);
     const S u = perlin_fade(f.x), v = perlin_fade(f.y), w = perlin_fade(f.z);
 
     // Hash of corner (X+i, Y+j, Z+k): perm[perm[perm[X+i] + Y+j] + Z+k].

@@ -284,8 +284,11 @@ void LeafLanes(const Program& prog, const Instr& in, int index, const PointBatch
     PermPairs table{prog.noise};
     for (int i = 0; i < n; i += N) {
         const MF live = hn::FirstN(df, size_t(n - i));
-        const P3 w{hn::MaskedLoad(live, df, pts.x + i), hn::MaskedLoad(live, df, pts.y + i),
-                   hn::MaskedLoad(live, df, pts.z + i)};
+        // whole vectors (kBatch is a multiple of N), unaligned: PointBatch's arrays are floats
+        // (SSE4's MaskedLoad is an aligned load); lanes at n and beyond are zeroed, not used
+        const P3 w{hn::IfThenElseZero(live, hn::LoadU(df, pts.x + i)),
+                   hn::IfThenElseZero(live, hn::LoadU(df, pts.y + i)),
+                   hn::IfThenElseZero(live, hn::LoadU(df, pts.z + i))};
         const DV d =
             mul(local_sdf<op>(table, in, variable(to_leaf_frame(in, w)), live), in.xf.scale);
         VF x = d.gx, y = d.gy, z = d.gz;

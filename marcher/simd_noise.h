@@ -39,15 +39,10 @@ struct PermPairs {
     }
 };
 
-// static_cast<int>(fl) & 255. The one-lane targets (SCALAR, EMU128) convert with static_cast,
-// undefined (and fatal under UBSan) for a NaN or |x| >= 2^31, which lanes whose value is
-// discarded may hold (cut off from the noise, a Noise op's NaN lanes, a function's unused
-// projection of the origin): those convert 0 instead. The vector targets' conversions are
-// defined for every input.
+// noise.h's perlin_cell: floor & 255, and 0 where the floor is not an int (NaN, |x| >= 2^31),
+// on every target (the vector conversions saturate, the one-lane ones would be undefined).
 HWY_INLINE VI perlin_cell(VF fl) {
-#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
     fl = hn::IfThenElseZero(gabs(fl) < S(2147483648.0f), fl);
-#endif
     return hn::And(hn::ConvertTo(DI(), fl), hn::Set(DI(), 255));
 }
 

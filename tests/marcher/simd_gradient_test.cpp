@@ -17,12 +17,18 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
 namespace {
+
+// Equal bits, or both NaN (a NaN's sign and payload may differ: simd_gradient.h).
+bool same(float a, float b) {
+    return test::same_bits(a, b) || (a != a && b != b);
+}
 
 // Points in batches of n through evaluate_batch_with_gradient against evaluate_with_gradient;
 // returns the points whose value, gradient or leaf differ in any bit.
@@ -41,9 +47,8 @@ int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& point
             const glm::vec3 p = points[first + size_t(i)];
             const marcher::GradSample want = marcher::evaluate_with_gradient(prog, p);
             const marcher::GradSample& g = got[i];
-            if (test::same_bits(g.d, want.d) && test::same_bits(g.grad.x, want.grad.x) &&
-                test::same_bits(g.grad.y, want.grad.y) && test::same_bits(g.grad.z, want.grad.z) &&
-                g.leaf == want.leaf)
+            if (same(g.d, want.d) && same(g.grad.x, want.grad.x) && same(g.grad.y, want.grad.y) &&
+                same(g.grad.z, want.grad.z) && g.leaf == want.leaf)
                 continue;
             if (++bad <= 3) {
                 CAPTURE(p.x, p.y, p.z, g.d, want.d, g.grad.x, want.grad.x, g.grad.y, want.grad.y,
@@ -231,4 +236,68 @@ TEST_CASE("leaves without a SIMD gradient are left to the lane loop", "[simd][gr
     marcher::set_simd_enabled(false); // and none at all with SIMD off
     for (int c = 0; c < prog->count; ++c)
         CHECK(!marcher::simd_leaf_gradient(*prog, prog->code[c], c, pts, 4, v, g, g, g, tag));
+}
+
+TEST_CASE("SIMD gradients at exact kinks, at the displaced spheres' cut, beyond an int's cells "
+          "and at non-finite points",
+          "[simd][gradient]") {
+    // Leaves at the origin with dyadic sizes, so that the grid points land exactly on faces,
+    // edges, corners, ties of q and local -0 (abs at -0); displaced spheres at the origin, on
+    // the axis at their cut len - (r + reach) > reach and one float either side (on the axis
+    // len is |x| exactly); a Perlin sphere whose frequency puts its cells past 2^31 inside the
+    // cut (perlin_cell); NaN, infinite and huge points. Each covered op must also take the
+    // SIMD path, not fall back to the lane loop.
+    test::SimdTargetGuard guard;
+    marcher::simd_force_target("");
+    const std::vector<std::string> targets = marcher::simd_available_targets();
+    std::vector<glm::vec3> grid;
+    const float k[] = {-1.0f, -0.75f, -0.5f, -0.25f, -0.0f, 0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
+    for (float x : k)
+        for (float y : k)
+            for (float z : k) grid.push_back({x, y, z});
+    const float inf = INFINITY, nan = NAN;
+    const std::vector<glm::vec3> odd = {
+        {nan, 0.0f, 0.0f},   {0.1f, nan, 0.2f},     {inf, 0.0f, 0.0f},  {-inf, 1.0f, 2.0f},
+        {1e30f, 0.0f, 0.0f}, {0.0f, -1e30f, 1e30f}, {3e9f, 0.5f, 0.25f}};
+    grid.insert(grid.end(), odd.begin(), odd.end());
+    struct Case {
+        const char* json;
+        float cut; // on-axis x of the displaced sphere's cut, or 0
+    };
+    const float perturbed_cut = (1.0f + 0.12f) + 0.12f;
+    const float perlin_cut = (0.5f + 0.1f * 2.4494898f) + 0.1f * 2.4494898f;
+    const Case cases[] = {
+        {R"("type": "box", "half_extents": [0.25, 0.5, 0.75])", 0.0f},
+        {R"("type": "sphere", "radius": 0.5)", 0.0f},
+        {R"("type": "plane", "normal": [0, 1, 0], "offset": 0)", 0.0f},
+        {R"("type": "perturbed_sphere", "radius": 1.0, "amplitude": 0.12, "frequency": 10, "phase": 0.5)",
+         perturbed_cut},
+        {R"("type": "perlin_sphere", "radius": 0.5, "amplitude": 0.1, "frequency": 3, "octaves": 3)",
+         perlin_cut},
+        // radius 1: grid points inside it with a coordinate of 0.75 or more have cells past 2^31
+        {R"("type": "perlin_sphere", "radius": 1.0, "amplitude": 0.1, "frequency": 3e9, "octaves": 1)",
+         0.0f},
+    };
+    for (const Case& c : cases) {
+        const auto prog =
+            test::compile_surfaces(std::string("[{") + c.json + R"(, "material": "phong"}])");
+        std::vector<glm::vec3> pts = grid;
+        if (c.cut > 0.0f)
+            for (const float x : {std::nextafter(c.cut, 0.0f), c.cut, std::nextafter(c.cut, 2.0f)})
+                for (const float sign : {1.0f, -1.0f}) pts.push_back({sign * x, 0.0f, 0.0f});
+        int leaf = -1;
+        for (int i = 0; i < prog->count; ++i)
+            if (marcher::is_leaf(prog->code[i].op)) leaf = i;
+        REQUIRE(leaf >= 0);
+        for (const std::string& target : targets) {
+            REQUIRE(marcher::simd_force_target(target));
+            CAPTURE(c.json, target);
+            marcher::PointBatch batch{};
+            float v[marcher::kBatch], g[marcher::kBatch];
+            int tag[marcher::kBatch];
+            CHECK(marcher::simd_leaf_gradient(*prog, prog->code[leaf], leaf, batch, 4, v, g, g, g,
+                                              tag));
+            for (const int n : {7, 64}) CHECK(mismatches(*prog, pts, n) == 0);
+        }
+    }
 }
