@@ -14,6 +14,7 @@
 #include "marcher/render_cpu.h"
 #include "scenes/loader.h"
 #include "tests/support/scene_text.h"
+#include "tests/support/simd_targets.h"
 
 #include <catch2/catch.hpp>
 
@@ -67,6 +68,12 @@ std::string field(int n, unsigned seed) {
                  R"j(, "children": [{"type": "sphere", "radius": 0.3}, {"type": "function", )j"
                  R"j("sdf": "length(x, y, z) - 0.5 + 0 / (1 - step(0.2, x))", "lipschitz": 1, )j"
                  R"("bound": {"radius": 0.6}}]})";
+        } else if (i % 50 == 21) {
+            // a displaced sphere: its gradient has a SIMD form (simd_gradient.h), here on the
+            // packet's gathered lanes
+            op = R"({"type": "perlin_sphere", "radius": 0.4, "amplitude": 0.05, "frequency": 4, )"
+                 R"("octaves": 2, )" +
+                 m + place() + "}";
         } else if (i % 7 == 3) {
             op =
                 R"({"type": "union", )" + m + place() +
@@ -204,15 +211,23 @@ TEST_CASE("a union under a hierarchy gives the fold's distance and leaf bit for 
             // Coherent batches, as a tile's rays give: 64 points within 1.5 of an operand's
             // centre, where the packet traversal runs (a spread batch, as above, goes lane by
             // lane: eval_batch.h's kPacketSpread).
+            // On every SIMD target: the leaves with a SIMD gradient (simd_gradient.h) get the
+            // packet's gathered lanes.
             std::uniform_real_distribution<float> near(-1.5f, 1.5f);
-            for (int round = 0; round < 150; ++round) {
-                const marcher::BvhItem& it =
-                    tree->bvh_items[size_t(round * 104729) % size_t(tree->bvh_item_count)];
-                if (!std::isfinite(it.ball.w)) continue;
-                for (int i = 0; i < marcher::kBatch; ++i)
-                    batch.x[i] = it.ball.x + near(rng), batch.y[i] = it.ball.y + near(rng),
-                    batch.z[i] = it.ball.z + near(rng);
-                check_batch(*tree, batch, marcher::kBatch);
+            test::SimdTargetGuard guard;
+            marcher::simd_force_target("");
+            for (const std::string& target : marcher::simd_available_targets()) {
+                REQUIRE(marcher::simd_force_target(target));
+                CAPTURE(target);
+                for (int round = 0; round < 150; ++round) {
+                    const marcher::BvhItem& it =
+                        tree->bvh_items[size_t(round * 104729) % size_t(tree->bvh_item_count)];
+                    if (!std::isfinite(it.ball.w)) continue;
+                    for (int i = 0; i < marcher::kBatch; ++i)
+                        batch.x[i] = it.ball.x + near(rng), batch.y[i] = it.ball.y + near(rng),
+                        batch.z[i] = it.ball.z + near(rng);
+                    check_batch(*tree, batch, marcher::kBatch);
+                }
             }
             // The packet may visit more than a lane's own traversal (its order is the batch's),
             // but still a small share of the operands.
