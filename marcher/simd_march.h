@@ -20,19 +20,17 @@
 
 namespace marcher {
 
-// Lanes are processed a whole vector at a time; kBatch is a multiple of every target's
-// width, so no access passes lane kBatch (the lanes past `active` are loaded and masked off).
-inline constexpr int kMarchLanes = kBatch;
-
+// kBatch lanes, processed a whole vector at a time: kBatch is a multiple of every target's
+// width, so no access passes it (the lanes past `active` are loaded and masked off).
 struct MarchLanes {
-    alignas(64) float ox[kMarchLanes], oy[kMarchLanes], oz[kMarchLanes]; // ray origins
-    alignas(64) float dx[kMarchLanes], dy[kMarchLanes], dz[kMarchLanes]; // unit directions
+    alignas(64) float ox[kBatch], oy[kBatch], oz[kBatch]; // ray origins
+    alignas(64) float dx[kBatch], dy[kBatch], dz[kBatch]; // unit directions
     // MarchState's fields, lane by lane
-    alignas(64) float t[kMarchLanes], t_stop[kMarchLanes], t_prev[kMarchLanes];
-    alignas(64) float d_prev[kMarchLanes], slope[kMarchLanes];
-    alignas(64) std::int32_t steps[kMarchLanes], relaxed[kMarchLanes]; // relaxed: 0 or 1
-    alignas(64) std::int32_t ray[kMarchLanes]; // the index of the lane's ray in the caller's arrays
-    int active = 0;                            // lanes [0, active) are marching
+    alignas(64) float t[kBatch], t_stop[kBatch], t_prev[kBatch];
+    alignas(64) float d_prev[kBatch], slope[kBatch];
+    alignas(64) std::int32_t steps[kBatch], relaxed[kBatch]; // relaxed: 0 or 1
+    alignas(64) std::int32_t ray[kBatch]; // the index of the lane's ray in the caller's arrays
+    int active = 0;                       // lanes [0, active) are marching
 
     MarchLanes(); // every lane zeroed (those past `active` are loaded, never used)
 

@@ -23,11 +23,6 @@
 
 namespace {
 
-// Equal bits, or both NaN (the sign of a NaN may differ: simd_eval.h).
-bool same(float a, float b) {
-    return test::same_bits(a, b) || (a != a && b != b);
-}
-
 // Every point of `points`, in batches of `n` (odd sizes exercise the padded last vector),
 // through simd_evaluate_batch on `target`, against evaluate(); returns the mismatches.
 int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& points, int n,
@@ -47,7 +42,7 @@ int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& point
         for (int i = 0; i < count; ++i) {
             const glm::vec3 p = points[first + size_t(i)];
             const marcher::Sample s = marcher::evaluate(prog, p);
-            if (same(s.d, d[i]) && s.leaf == leaf[i]) continue;
+            if (test::same_or_both_nan(s.d, d[i]) && s.leaf == leaf[i]) continue;
             if (++bad <= 3) {
                 CAPTURE(target, p.x, p.y, p.z, s.d, d[i], s.leaf, leaf[i]);
                 CHECK(false);

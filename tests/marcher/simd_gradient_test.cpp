@@ -25,11 +25,6 @@
 
 namespace {
 
-// Equal bits, or both NaN (a NaN's sign and payload may differ: simd_gradient.h).
-bool same(float a, float b) {
-    return test::same_bits(a, b) || (a != a && b != b);
-}
-
 // Points in batches of n through evaluate_batch_with_gradient against evaluate_with_gradient;
 // returns the points whose value, gradient or leaf differ in any bit.
 int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& points, int n) {
@@ -47,8 +42,10 @@ int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& point
             const glm::vec3 p = points[first + size_t(i)];
             const marcher::GradSample want = marcher::evaluate_with_gradient(prog, p);
             const marcher::GradSample& g = got[i];
-            if (same(g.d, want.d) && same(g.grad.x, want.grad.x) && same(g.grad.y, want.grad.y) &&
-                same(g.grad.z, want.grad.z) && g.leaf == want.leaf)
+            if (test::same_or_both_nan(g.d, want.d) &&
+                test::same_or_both_nan(g.grad.x, want.grad.x) &&
+                test::same_or_both_nan(g.grad.y, want.grad.y) &&
+                test::same_or_both_nan(g.grad.z, want.grad.z) && g.leaf == want.leaf)
                 continue;
             if (++bad <= 3) {
                 CAPTURE(p.x, p.y, p.z, g.d, want.d, g.grad.x, want.grad.x, g.grad.y, want.grad.y,

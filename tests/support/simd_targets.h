@@ -22,4 +22,9 @@ inline bool same_bits(float a, float b) {
     return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
 }
 
+// Equal bits, or both NaN: where a NaN's sign and payload may differ (simd_eval.h).
+inline bool same_or_both_nan(float a, float b) {
+    return same_bits(a, b) || (a != a && b != b);
+}
+
 } // namespace test
