@@ -6,6 +6,7 @@
 // set, hence a bound that sphere tracing may step by).
 #pragma once
 
+#include "marcher/complex_power.h"
 #include "marcher/dual.h"
 #include "marcher/hd.h"
 #include "marcher/noise.h"
@@ -64,14 +65,41 @@ MARCH_HD inline S displaced_bound(S length_p, float radius, float reach, S v, fl
     return far > 0.0f ? math::min(math::max(far, near), 2.0f * reach - far) : near;
 }
 
+// Whether the Mandelbulb of `power` takes mandelbulb_power's algebraic z^n: integer powers
+// (scene files allow 2 to 16; the paper's is 8). Other powers keep the trigonometric form.
+MARCH_HD inline bool mandelbulb_integer_power(float power) {
+    return power >= 2.0f && power <= 64.0f && power == glm::floor(power);
+}
+
+// The Mandelbulb's z^n for integer n without trigonometry: the paper's
+// r^n (sin n theta cos n phi, sin n theta sin n phi, cos n theta), theta = acos(z.z / r) in
+// [0, pi] and phi = atan2(z.y, z.x), so cos theta = z.z / r, sin theta = rho / r
+// (rho = |(z.x, z.y)|), cos phi = z.x / rho and sin phi = z.y / rho, and by de Moivre
+// r^n (cos n theta + i sin n theta) = (z.z + i rho)^n and cos n phi + i sin n phi =
+// ((z.x + i z.y) / rho)^n. On the z axis (rho = 0) phi is taken as 0: the first two
+// components are r^n sin(n theta) = Im (z.z + 0i)^n = 0 times it, whatever phi is. Only
+// products, sums, one square root and two divisions, all correctly rounded on the CPU and on
+// the GPU (--fmad=false), so backends agree where acos, atan2 and pow came from two libraries.
+template <Real3 V3>
+MARCH_HD inline V3 mandelbulb_power(V3 z, int n) {
+    using S = scalar_of<V3>;
+    const S rho = math::sqrt(z.x * z.x + z.y * z.y);
+    const Complex<S> a = complex_pow(Complex<S>{z.z, rho}, n);
+    Complex<S> b{S(1.0f), S(0.0f)};
+    if (rho > 0.0f) b = complex_pow(Complex<S>{z.x / rho, z.y / rho}, n);
+    return V3(a.im * b.re, a.im * b.im, a.re);
+}
+
 // The Mandelbulb of power n by the standard distance estimator 0.5 ln(r) r / dr, iterating
 // z <- z^n + p in spherical coordinates (theta = acos(z.z / r), phi = atan2(z.y, z.x), as the
-// paper writes them) with dr <- n r^(n-1) dr + 1 from dr = 1. The paper omits the estimator
+// paper writes them; for integer n by mandelbulb_power, the same map without the angles) with
+// dr <- n r^(n-1) dr + 1 from dr = 1. The paper omits the estimator
 // (shared/DESIGN.md, errata). For orbits that stay bounded the same formula is kept (it is
 // negative where |z| ends below 1, as near the origin, and 0 at the origin itself). Not a
 // proven bound; marchlab sdfcheck measures it. `step_factor` scales the estimate only (the
 // compiler's factor below 1 for estimates, compile.cpp), not the ball's distance far out, which
 // is a bound as it stands and keeps the bounding sphere's contract (program.h, Op::Bound).
+// simd_eval.cpp's lanes mirror the integer-power loop operation for operation.
 template <Real3 V3>
 MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, float bailout,
                                            float step_factor = 1.0f) {
@@ -82,23 +110,30 @@ MARCH_HD inline scalar_of<V3> sdMandelbulb(V3 p, float power, int iterations, fl
     const float r_set = glm::pow(2.0f, 1.0f / (power - 1.0f));
     const S lp = math::length(p);
     if (lp > r_set + 0.5f) return lp - r_set;
+    const bool algebraic = mandelbulb_integer_power(power);
+    const int n = int(power);
     V3 z = p;
     S dr = 1.0f;
-    S r = math::length(z);
+    S r = lp;
     for (int i = 0; i < iterations; ++i) {
         if (r > bailout) break;
         if (r == 0.0f) { // z^n = 0: the orbit restarts at p
-            z = p, r = math::length(z), dr = 1.0f;
+            z = p, r = lp, dr = 1.0f;
             continue;
         }
-        const S theta = math::acos(math::clamp(z.z / r, -1.0f, 1.0f)) * power;
-        const S phi = math::atan2(z.y, z.x) * power;
-        const S rn = math::pow(r, power);
-        dr = power * (rn / r) * dr + 1.0f;
-        constexpr float kHalfPi = 1.57079633f;
-        const S st = noise_sin(theta), ct = noise_sin(theta + kHalfPi);
-        const S sp = noise_sin(phi), cp = noise_sin(phi + kHalfPi);
-        z = rn * V3(st * cp, st * sp, ct) + p;
+        if (algebraic) {
+            dr = power * real_pow(r, n - 1) * dr + 1.0f;
+            z = mandelbulb_power(z, n) + p;
+        } else {
+            const S theta = math::acos(math::clamp(z.z / r, -1.0f, 1.0f)) * power;
+            const S phi = math::atan2(z.y, z.x) * power;
+            const S rn = math::pow(r, power);
+            dr = power * (rn / r) * dr + 1.0f;
+            constexpr float kHalfPi = 1.57079633f;
+            const S st = noise_sin(theta), ct = noise_sin(theta + kHalfPi);
+            const S sp = noise_sin(phi), cp = noise_sin(phi + kHalfPi);
+            z = rn * V3(st * cp, st * sp, ct) + p;
+        }
         r = math::length(z);
     }
     return r > 0.0f ? 0.5f * math::log(r) * r / dr * step_factor : S(0.0f);

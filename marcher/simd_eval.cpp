@@ -121,6 +121,84 @@ HWY_INLINE VF displaced_bound(VF len, float radius, float reach, VF v, float inv
     return hn::IfThenElse(far > S(reach), far, hn::IfThenElse(far > S(0.0f), shell, near));
 }
 
+// complex_power.h's complex_pow and real_pow on lanes (its templates are instantiated in this
+// target's code here, where the vector operations are defined).
+struct CV {
+    VF re, im;
+};
+HWY_INLINE CV cx_pow(CV w, int n) {
+    CV acc = w;
+    bool have = false;
+    for (;;) {
+        if (n & 1) {
+            acc = have ? CV{acc.re * w.re - acc.im * w.im, acc.re * w.im + acc.im * w.re} : w;
+            have = true;
+        }
+        n >>= 1;
+        if (n == 0) return acc;
+        const VF ab = w.re * w.im;
+        w = {w.re * w.re - w.im * w.im, ab + ab};
+    }
+}
+HWY_INLINE VF real_pow(VF x, int n) {
+    VF acc = x;
+    bool have = false;
+    for (;;) {
+        if (n & 1) {
+            acc = have ? acc * x : x;
+            have = true;
+        }
+        n >>= 1;
+        if (n == 0) return acc;
+        x = x * x;
+    }
+}
+
+// sdf_procedural.h's sdMandelbulb for an integer power (simd_covers admits no other), with its
+// loop's branches as lane masks: a lane stops once past the bailout (live), restarts at p where
+// r is 0, and the loop ends when no lane is live. The final ln r is glibc's logf, lane by lane,
+// as the scalar code calls it (no SIMD log has its bits); once per evaluation, against the
+// iterations' sqrt, divisions and products in lanes. Out of line, as sd_pyramid.
+HWY_NOINLINE VF sd_mandelbulb(P3 p, float power, int iterations, float bailout, float step_factor,
+                              MF valid) {
+    const DF df;
+    const int n = int(power);
+    const float r_set = glm::pow(2.0f, 1.0f / (power - 1.0f));
+    const VF lp = len3(p.x, p.y, p.z);
+    const MF far = lp > S(r_set + 0.5f);
+    const VF ball = lp - S(r_set);
+    MF live = hn::AndNot(far, valid);
+    if (hn::AllFalse(df, live)) return ball;
+    P3 z = p;
+    VF dr = S(1.0f), r = lp;
+    const VF zero = hn::Zero(df);
+    for (int i = 0; i < iterations; ++i) {
+        live = hn::AndNot(r > S(bailout), live);
+        if (hn::AllFalse(df, live)) break;
+        const MF restart = hn::And(live, r == zero);
+        const MF step = hn::AndNot(restart, live);
+        // mandelbulb_power(z, n) + p
+        const VF rho = len2(z.x, z.y);
+        const CV a = cx_pow({z.z, rho}, n);
+        const CV b0 = cx_pow({z.x / rho, z.y / rho}, n);
+        const MF off_axis = rho > zero;
+        const VF bre = hn::IfThenElse(off_axis, b0.re, S(1.0f));
+        const VF bim = hn::IfThenElse(off_axis, b0.im, zero);
+        const VF drn = S(power) * real_pow(r, n - 1) * dr + S(1.0f);
+        const P3 zn{a.im * bre + p.x, a.im * bim + p.y, a.re + p.z};
+        z = {hn::IfThenElse(step, zn.x, hn::IfThenElse(restart, p.x, z.x)),
+             hn::IfThenElse(step, zn.y, hn::IfThenElse(restart, p.y, z.y)),
+             hn::IfThenElse(step, zn.z, hn::IfThenElse(restart, p.z, z.z))};
+        dr = hn::IfThenElse(step, drn, hn::IfThenElse(restart, S(1.0f), dr));
+        r = hn::IfThenElse(step, len3(z.x, z.y, z.z), hn::IfThenElse(restart, lp, r));
+    }
+    HWY_ALIGN float lr[hn::MaxLanes(df)];
+    hn::Store(r, df, lr);
+    for (size_t j = 0; j < hn::Lanes(df); ++j) lr[j] = glm::log(lr[j]);
+    const VF est = S(0.5f) * hn::Load(df, lr) * r / dr * S(step_factor);
+    return hn::IfThenElse(far, ball, hn::IfThenElse(r > zero, est, zero));
+}
+
 // What a vector's evaluation shares: the program, and its Perlin permutation widened to 32-bit
 // entries for the gathers (built at the first Perlin leaf of an EvaluateBatch call, 2 KiB).
 struct Context {
@@ -330,6 +408,8 @@ HWY_INLINE VF local_sdf(Context& ctx, const Instr& in, P3 p, MF valid) {
             v = hn::IfThenElse(far, hn::Zero(DF()), (len - S(a.x)) + noise);
         }
         return displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
+    } else if constexpr (op == Op::Mandelbulb) {
+        return sd_mandelbulb(p, a.x, int(a.y), a.z, in.inv_lipschitz, valid);
     } else { // Function: eval.h's three regimes; the expression once per lane, at p inside the
              // ball and at its projection R p / |p| in the shell, where the scalar code takes it
         const VF len = len3(p.x, p.y, p.z);
@@ -436,6 +516,7 @@ HWY_INLINE void eval_vector(Context& ctx, P3 w, MF valid, VF& out_d, VI& out_lea
             MARCHLAB_SIMD_LEAF(Op::Plane)
             MARCHLAB_SIMD_LEAF(Op::PerturbedSphere)
             MARCHLAB_SIMD_LEAF(Op::PerlinSphere)
+            MARCHLAB_SIMD_LEAF(Op::Mandelbulb)
             MARCHLAB_SIMD_LEAF(Op::Function)
 #undef MARCHLAB_SIMD_LEAF
 #define MARCHLAB_SIMD_COMBINE(OP)                                                                  \
@@ -521,7 +602,8 @@ static constexpr bool expr_op_vectorised(ExprOp op) {
 bool simd_covers(const Program& prog, std::string* why) {
     for (int c = 0; c < prog.count; ++c) {
         const Instr& in = prog.code[c];
-        std::string missing = in.op == Op::Mandelbulb ? "Mandelbulb"
+        std::string missing = in.op == Op::Mandelbulb && !mandelbulb_integer_power(in.param.x)
+                                  ? "Mandelbulb with a non-integer power"
                               : in.op == Op::BvhUnion ? "BvhUnion"
                                                       : "";
         if (in.op == Op::Function) {

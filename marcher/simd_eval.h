@@ -18,14 +18,16 @@
 // primitive (Sphere, Box, TriPrism, CappedCylinder, Pyramid, InfiniteCylinder, Plane), both
 // leaf frames (translate_only and the full similarity), the displaced spheres
 // (PerturbedSphere; PerlinSphere, its permutation gathered per lane), each computing its noise
-// only for vectors with a lane inside the displacement's reach, function surfaces whose
+// only for vectors with a lane inside the displacement's reach, the Mandelbulb of an integer
+// power (sdf_procedural.h's algebraic z^n; its final ln r lane by lane), function surfaces whose
 // expressions use only exact ops (their stack machine per vector, the expression once per
 // lane at p or at its projection onto the ball), hard and smooth union, intersection and
 // difference, and Bound (a vector of lanes skips the subtree when no lane needs it; a partial
 // skip evaluates it and replaces the skipping lanes' results, as eval_batch.h does). Not yet:
-// the Mandelbulb and functions with exp, log, pow, asin, acos, atan or atan2 (glibc's own
-// algorithms: a SIMD version, such as Highway's contrib/math, would differ in the last bits,
-// and so move images), and BvhUnion (its packet traversal is eval_batch.h's).
+// the Mandelbulb of a power that is not an integer and functions with exp, log, pow, asin, acos,
+// atan or atan2 (glibc's own algorithms: a SIMD version, such as Highway's contrib/math, would
+// differ in the last bits, and so move images), and BvhUnion (its packet traversal is
+// eval_batch.h's).
 //
 // Agreement with evaluate(). The SIMD code does the scalar code's IEEE operations in the same
 // order, with no fused multiply-adds (the project builds with -ffp-contract=off, and no MulAdd
@@ -70,7 +72,7 @@ void set_simd_enabled(bool on);
 
 // What a render of prog evaluates its distances with, for summaries and provenance: the
 // target's name ("AVX3"), or why the batched interpreter of eval_batch.h does it
-// ("eval_batch (Mandelbulb not vectorised)", "eval_batch (MARCHLAB_SIMD=off)").
+// ("eval_batch (BvhUnion not vectorised)", "eval_batch (MARCHLAB_SIMD=off)").
 std::string simd_description(const Program& prog);
 
 // For tests and measurements: restricts dispatch to the named target (one of

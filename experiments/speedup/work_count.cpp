@@ -1,6 +1,7 @@
 #include "experiments/speedup/work_count.h"
 
 #include "marcher/pixel.h"
+#include "marcher/sdf_procedural.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -32,6 +33,25 @@ int transform_flops(const marcher::Instr& in) {
     return in.translate_only ? 3 : kTransform;
 }
 constexpr int kBoundGuard = 12;
+
+// complex_power.h's binary powering: w^n is floor(log2 n) squarings (3 mul, sub, add) and
+// popcount(n) - 1 products (4 mul, sub, add); x^n the same count of single multiplications.
+int squarings(int n) {
+    int k = 0;
+    while (n > 1) n >>= 1, ++k;
+    return k;
+}
+int products(int n) {
+    int bits = 0;
+    for (; n > 0; n >>= 1) bits += n & 1;
+    return bits - 1;
+}
+int complex_pow_flops(int n) {
+    return 5 * squarings(n) + 6 * products(n);
+}
+int real_pow_flops(int n) {
+    return squarings(n) + products(n);
+}
 
 int leaf_flops(const marcher::Instr& in) {
     using marcher::Op;
@@ -71,15 +91,27 @@ int leaf_flops(const marcher::Instr& in) {
                octaves * (3 + kPerlin + 5) + 1 + 1 + 1 + kDisplacedBound;
     }
     case Op::Mandelbulb: {
-        // r_set (pow, sub, div) T + 2, |p| 6, the ball test (add, compare) 2, initial |z| 6; per
-        // iteration: bailout and r == 0 tests 2, z.z / r 1, clamp 2, acos T, * power 1, atan T,
-        // * power 1, pow T, dr update (div, 2 mul, add) 4, two + pi/2 2, four sines, the
-        // spherical vector (2 mul) 2, rn * it 3, + p 3, |z| 6; then r > 0 1, log T, 3 mul/div.
+        // r_set (pow, sub, div) T + 2, |p| 6, the ball test (add, compare) 2, then the
+        // iterations; at the end r > 0 1, log T, 3 mul/div.
         const int iterations = int(in.param.y) < 0 ? 0 : int(in.param.y);
         constexpr int T = kTranscendentalFlops;
-        const int per_iteration =
-            2 + 1 + 2 + T + 1 + T + 1 + T + 4 + 2 + 4 * kNoiseSin + 2 + 3 + 3 + kLength3;
-        return T + 2 + kLength3 + 2 + kLength3 + iterations * per_iteration + 1 + T + 3;
+        const float power = in.param.x;
+        int per_iteration;
+        if (marcher::mandelbulb_integer_power(power)) {
+            // bailout and r == 0 tests 2, rho 4, (z.z + i rho)^n, the two divisions 2 and
+            // ((x + iy) / rho)^n, rho > 0 1, r^(n-1), the dr update (2 mul, add) 3, the vector
+            // (2 mul) 2, + p 3, |z| 6.
+            const int n = int(power);
+            per_iteration = 2 + kLength2 + complex_pow_flops(n) + 2 + complex_pow_flops(n) + 1 +
+                            real_pow_flops(n - 1) + 3 + 2 + 3 + kLength3;
+        } else {
+            // bailout and r == 0 tests 2, z.z / r 1, clamp 2, acos T, * power 1, atan T,
+            // * power 1, pow T, dr update (div, 2 mul, add) 4, two + pi/2 2, four sines, the
+            // spherical vector (2 mul) 2, rn * it 3, + p 3, |z| 6.
+            per_iteration =
+                2 + 1 + 2 + T + 1 + T + 1 + T + 4 + 2 + 4 * kNoiseSin + 2 + 3 + 3 + kLength3;
+        }
+        return T + 2 + kLength3 + 2 + iterations * per_iteration + 1 + T + 3;
     }
     case Op::Function: // |p| and the ball test, then about two flops per instruction
         return kLength3 + 1 + 2 * int(in.param.z) + 1;

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -133,7 +134,7 @@ TEST_CASE("the Mandelbulb: the outer ball's distance, and the estimator on the z
     // Inside that ball, the estimator itself. On the +z axis the orbit is real (see
     // axis_estimate), so the estimate must match the double iteration. Tolerance: relative
     // 1e-5. The float code rounds s and dr by ~6e-8 per operation and, on the axis, computes
-    // z^n as s^n * (0, 0, cos 0) with noise_sin's cos 0 exact to 1e-7; an error in s is carried
+    // z^n as (s + 0i)^n = (0, 0, s^n) by squarings (mandelbulb_power); an error in s is carried
     // on by the factor n s^(n-1), the same factor that builds dr, so the relative error of
     // s / dr grows by a few float ulps per iteration (~1e-6 after 10; measured at most 4e-7),
     // and no final s is near 1, where ln(s) would turn an absolute error into a large relative
@@ -166,4 +167,62 @@ TEST_CASE("the Mandelbulb: the outer ball's distance, and the estimator on the z
     // The origin and points near it never escape: inside the set.
     CHECK(marcher::sdMandelbulb(glm::vec3(0.0f), 8, 10, 2) <= 0.0f);
     CHECK(marcher::sdMandelbulb(glm::vec3(0.1f, -0.05f, 0.08f), 8, 10, 2) <= 0.0f);
+}
+
+namespace {
+
+// The paper's power of the point z, r^n (sin n theta cos n phi, sin n theta sin n phi,
+// cos n theta) with theta = acos(z.z / r) and phi = atan2(z.y, z.x), in double, with the C
+// library's trigonometry: the truth mandelbulb_power's de Moivre form is held to.
+glm::dvec3 spherical_power(glm::dvec3 z, int n) {
+    const double r = glm::length(z);
+    const double theta = n * std::acos(z.z / r), phi = n * std::atan2(z.y, z.x);
+    return std::pow(r, n) * glm::dvec3(std::sin(theta) * std::cos(phi),
+                                       std::sin(theta) * std::sin(phi), std::cos(theta));
+}
+
+} // namespace
+
+TEST_CASE("the Mandelbulb's algebraic z^n is the paper's spherical power", "[procedural]") {
+    // Random points in [-1.3, 1.3]^3 (the bailout ball and beyond) for every integer power the
+    // scene format allows. Error relative to |z|^n: measured at most 1.2e-6 for n = 8 and
+    // 2.4e-6 for n = 16 (about log2 n squarings, each rounding by a few float ulps); the
+    // trigonometric form it replaced, with noise_sin, reached 4.8e-5 and 1.2e-4 on the same
+    // points. A swapped component, a lost sign or a wrong angle multiple is off by O(1).
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.3f, 1.3f);
+    for (int n = 2; n <= 16; ++n) {
+        double worst = 0.0;
+        for (int i = 0; i < 20000; ++i) {
+            const glm::vec3 z(u(rng), u(rng), u(rng));
+            const glm::dvec3 want = spherical_power(glm::dvec3(z), n);
+            const glm::dvec3 got(marcher::mandelbulb_power(z, n));
+            worst =
+                std::max(worst, glm::length(got - want) / std::pow(glm::length(glm::dvec3(z)), n));
+        }
+        CAPTURE(n, worst);
+        CHECK(worst < 4e-6);
+    }
+    // On the z axis phi is taken as 0 (atan2's +-0 or +-pi alike: sin n theta is 0 there):
+    // (0, 0, s)^n = (0, 0, s^n), for either sign of s.
+    for (const int n : {2, 5, 8}) {
+        const glm::vec3 up = marcher::mandelbulb_power(glm::vec3(0.0f, 0.0f, 0.75f), n);
+        const glm::vec3 down = marcher::mandelbulb_power(glm::vec3(-0.0f, 0.0f, -0.75f), n);
+        CAPTURE(n);
+        CHECK(up == glm::vec3(0.0f, 0.0f, std::pow(0.75f, float(n))));
+        CHECK(down.x == 0.0f);
+        CHECK(down.y == 0.0f);
+        CHECK(down.z == float(std::pow(-0.75, n)));
+    }
+    // In the xy plane (theta = pi / 2) the power is the complex one: (x + iy)^n times
+    // sin(n pi / 2), with z = r^n cos(n pi / 2).
+    const glm::vec3 w = marcher::mandelbulb_power(glm::vec3(0.6f, 0.8f, 0.0f), 3); // r = 1
+    CHECK_THAT(w.x, WithinAbs(-std::cos(3 * std::atan2(0.8, 0.6)), 1e-6));
+    CHECK_THAT(w.y, WithinAbs(-std::sin(3 * std::atan2(0.8, 0.6)), 1e-6));
+    CHECK_THAT(w.z, WithinAbs(0.0, 1e-6));
+    // Only integer powers from 2 take it.
+    CHECK(marcher::mandelbulb_integer_power(8.0f));
+    CHECK(marcher::mandelbulb_integer_power(2.0f));
+    CHECK(!marcher::mandelbulb_integer_power(7.5f));
+    CHECK(!marcher::mandelbulb_integer_power(1.0f));
 }

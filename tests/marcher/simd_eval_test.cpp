@@ -76,6 +76,10 @@ const char* kPrimitives[] = {
     R"("type": "perturbed_sphere", "radius": 1.0, "amplitude": 0.12, "frequency": 10, "phase": 0.3)",
     R"("type": "perlin_sphere", "radius": 1.0, "amplitude": 0.15, "frequency": 3, "octaves": 4)",
     R"("type": "perlin_sphere", "radius": 0.8, "amplitude": -0.3, "frequency": 40, "octaves": 2)",
+    // the paper's power, an odd one (a product of squarings: w * w^4) and the largest allowed
+    R"("type": "mandelbulb", "power": 8, "iterations": 10, "bailout": 2)",
+    R"("type": "mandelbulb", "power": 5, "iterations": 7, "bailout": 4)",
+    R"("type": "mandelbulb", "power": 16, "iterations": 3, "bailout": 1.5)",
 };
 const char* kTransforms[] = {
     R"({"translate": [0.2, -0.1, 0.3]})", // translate_only
@@ -244,19 +248,49 @@ TEST_CASE("NaN distances take the scalar code's paths: the union's NaN rule, bou
     }
 }
 
+TEST_CASE("the Mandelbulb's lanes on the z axis, at the origin and at NaN, beside ordinary ones",
+          "[simd]") {
+    // The axis (rho = 0: phi taken as 0), the origin (r = 0: the orbit restarts at p every
+    // iteration), points whose orbit escapes at once and ones that never do, and NaN, mixed in
+    // one vector, so that each lane's mask leaves its neighbours' values alone.
+    test::SimdTargetGuard guard;
+    std::vector<glm::vec3> points;
+    const float nan = std::nanf("");
+    for (float s : {-1.2f, -0.7f, -0.0f, 0.0f, 0.3f, 0.66f, 0.9f, 1.5f})
+        for (const glm::vec3& q : {glm::vec3(0, 0, s), glm::vec3(0.4f, -0.3f, s),
+                                   glm::vec3(-0.0f, 0.0f, s), glm::vec3(s, 0, 0)})
+            points.push_back(q);
+    points.push_back(glm::vec3(nan, 0.1f, 0.2f));
+    points.push_back(glm::vec3(0.0f, 0.0f, nan));
+    for (const char* power : {"8", "5", "2"}) {
+        const auto prog = test::compile_text(
+            test::scene_json(std::string(R"([{"type": "mandelbulb", "power": )") + power +
+                             R"(, "iterations": 12, "bailout": 2, "material": "white"}])"));
+        REQUIRE(marcher::simd_covers(*prog));
+        for (const auto& t : marcher::simd_available_targets()) {
+            CAPTURE(power, t);
+            CHECK(mismatches(*prog, points, int(points.size()), t) == 0);
+            CHECK(mismatches(*prog, points, 5, t) == 0);
+        }
+    }
+}
+
 TEST_CASE("programs with an opcode not yet vectorised are left to eval_batch, and say so",
           "[simd]") {
+    // A power that is not an integer keeps the trigonometric form, whose acos, atan2 and pow
+    // are glibc's.
     const auto prog = test::compile_text(test::scene_json(
-        R"([{"type": "mandelbulb", "power": 8, "iterations": 6, "material": "white"}])"));
+        R"([{"type": "mandelbulb", "power": 7.5, "iterations": 6, "material": "white"}])"));
     std::string why;
     CHECK(!marcher::simd_covers(*prog, &why));
-    CHECK(why == "Mandelbulb");
+    CHECK(why == "Mandelbulb with a non-integer power");
     const auto transcendental = test::compile_text(test::scene_json(
         R"js([{"type": "function", "sdf": "length(x, y, z) - 1 + 0.01*exp(x)", "lipschitz": 2,
                "bound": {"radius": 1.1}, "material": "white"}])js"));
     CHECK(!marcher::simd_covers(*transcendental, &why));
     CHECK(why.find("transcendental") != std::string::npos);
-    CHECK(marcher::simd_description(*prog) == "eval_batch (Mandelbulb not vectorised)");
+    CHECK(marcher::simd_description(*prog) ==
+          "eval_batch (Mandelbulb with a non-integer power not vectorised)");
     const auto spheres = test::compile_text(
         test::scene_json(R"([{"type": "sphere", "radius": 0.5, "material": "white"}])"));
     CHECK(marcher::simd_description(*spheres) == marcher::simd_target_name());
