@@ -1,8 +1,9 @@
 // Integer powers by binary powering, of a real number and of a complex one, for the
-// Mandelbulb's z^n (sdf_procedural.h). Generic over any number type with +, - and *: float,
-// Dual (dual.h: the gradient comes by the chain rule through the same products) and the
-// SIMD interpreter's lane vectors (simd_eval.cpp), so every backend does the same IEEE
-// multiplications and additions in the same order, and with no library call there is nothing
+// Mandelbulb's z^n (sdf_procedural.h). Generic over any number type with +, - and *: float
+// (the CPU and the GPU alike) and Dual (dual.h: the gradient comes by the chain rule through
+// the same products). simd_eval.cpp's cx_pow and real_pow mirror these on lane vectors (a
+// Highway target's vector operations are only defined inside its own code). So every backend
+// does the same IEEE multiplications and additions in the same order, with no library call
 // for the platforms' math libraries to round differently.
 //
 // w^n for n >= 1 multiplies the squarings w, w^2, w^4, ... that n's set bits select, from the

@@ -79,7 +79,9 @@ MARCH_HD inline bool mandelbulb_integer_power(float power) {
 // ((z.x + i z.y) / rho)^n. On the z axis (rho = 0) phi is taken as 0: the first two
 // components are r^n sin(n theta) = Im (z.z + 0i)^n = 0 times it, whatever phi is. Only
 // products, sums, one square root and two divisions, all correctly rounded on the CPU and on
-// the GPU (--fmad=false), so backends agree where acos, atan2 and pow came from two libraries.
+// the GPU (--fmad=false), so the orbit is the same on both, where acos, atan2 and pow came from
+// two libraries; what still does is the ball's radius r_set (powf, once per evaluation) and the
+// final ln r of sdMandelbulb.
 template <Real3 V3>
 MARCH_HD inline V3 mandelbulb_power(V3 z, int n) {
     using S = scalar_of<V3>;

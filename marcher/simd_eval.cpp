@@ -121,8 +121,9 @@ HWY_INLINE VF displaced_bound(VF len, float radius, float reach, VF v, float inv
     return hn::IfThenElse(far > S(reach), far, hn::IfThenElse(far > S(0.0f), shell, near));
 }
 
-// complex_power.h's complex_pow and real_pow on lanes (its templates are instantiated in this
-// target's code here, where the vector operations are defined).
+// complex_power.h's complex_pow and real_pow, mirrored on lanes: its templates, defined outside
+// this target's code, cannot call the target's vector operations (GCC refuses to inline
+// them into a function compiled without the target's instruction set).
 struct CV {
     VF re, im;
 };

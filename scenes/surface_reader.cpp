@@ -2,6 +2,9 @@
 
 #include "scenes/expression_parser.h"
 
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -64,6 +67,17 @@ Shape read_mandelbulb(ObjectReader& r) {
     if (m.bailout < 1.5f)
         r.ctx().fail(r.at("bailout"),
                      "expected a bailout radius of at least 1.5, got " + show(*r.find("bailout")));
+    // The last step before the bailout test raises |z| <= bailout to the power and squares it
+    // for the length: beyond this, a float overflows, and inf - inf in the power makes a NaN
+    // orbit that would read as a surface.
+    const double most = std::exp((std::log(double(FLT_MAX)) - std::log(4.0)) / (2.0 * m.power));
+    if (double(m.bailout) > most) {
+        char limit[64];
+        std::snprintf(limit, sizeof limit, "%.4g for power %g", most, double(m.power));
+        r.ctx().fail(r.at("bailout"), "expected a bailout radius of at most " + std::string(limit) +
+                                          " (beyond it |z|^(2 power) overflows a float), got " +
+                                          show(*r.find("bailout")));
+    }
     return m;
 }
 

@@ -71,6 +71,17 @@ TEST_CASE("flops per evaluation of sphere programs are the hand counts", "[speed
     CHECK(speedup::flops_per_instruction(in) == 1);
     in.op = marcher::Op::SmoothUnion;
     CHECK(speedup::flops_per_instruction(in) == 10);
+
+    // The Mandelbulb of an integer power (frame 18, rescale 1): r_set 1 + 2, |p| 6, the ball
+    // test 2; per iteration the tests 2, rho 4, two complex powers with the divisions 2 between,
+    // rho > 0 1, r^(n-1), the dr update 3, the vector 2, + p 3, |z| 6; then 1 + log 1 + 3.
+    // z^8: three squarings of 5; z^5: two and one product of 6; r^7: 2 squarings and 2
+    // products; r^4: 2 squarings. Either way 57 an iteration.
+    in.op = marcher::Op::Mandelbulb;
+    in.param = glm::vec4(8.0f, 10.0f, 2.0f, 0.0f);
+    CHECK(speedup::flops_per_instruction(in) == 18 + (3 + 6 + 2 + 10 * 57 + 5) + 1);
+    in.param = glm::vec4(5.0f, 7.0f, 2.0f, 0.0f);
+    CHECK(speedup::flops_per_instruction(in) == 18 + (3 + 6 + 2 + 7 * 57 + 5) + 1);
 }
 
 TEST_CASE("the work count's march evaluations equal the CPU renderer's steps", "[speedup]") {

@@ -156,6 +156,14 @@ TEST_CASE("the Mandelbulb: the outer ball's distance, and the estimator on the z
         ++estimated;
     }
     CHECK(estimated > 40);
+    // The trigonometric form (a power that is not an integer) on the same axis.
+    for (double c = 0.7; c < 1.6; c += 0.05) {
+        const float z = float(c);
+        const double want = axis_estimate(double(z), 7.5, 10, 2.0);
+        CAPTURE(c, want);
+        CHECK_THAT(marcher::sdMandelbulb(glm::vec3(0.0f, 0.0f, z), 7.5f, 10, 2),
+                   Catch::Matchers::WithinRel(want, 1e-5));
+    }
     // Exactly one escape step at c = 1.5: s = 1.5^8 + 1.5 = 27.12890625, dr = 8 * 1.5^7 + 1
     // = 137.6875, so DE = 0.5 ln(27.12890625) 27.12890625 / 137.6875.
     CHECK_THAT(
@@ -220,6 +228,35 @@ TEST_CASE("the Mandelbulb's algebraic z^n is the paper's spherical power", "[pro
     CHECK_THAT(w.x, WithinAbs(-std::cos(3 * std::atan2(0.8, 0.6)), 1e-6));
     CHECK_THAT(w.y, WithinAbs(-std::sin(3 * std::atan2(0.8, 0.6)), 1e-6));
     CHECK_THAT(w.z, WithinAbs(0.0, 1e-6));
+    // The whole estimator after one iteration, for the algebraic power (8) and the
+    // trigonometric one (7.5): 0.5 ln r1 r1 / dr1 with z1 = z^n + p and dr1 = n r^(n-1) + 1,
+    // from the double spherical power, at points whose orbit leaves the unit ball (r1 > 1.5,
+    // away from ln's zero). Tolerance 1e-4 relative: the trigonometric form's powers are off
+    // by up to 5e-5 of r^n; a wrong angle or derivative is off by far more.
+    for (const float power : {8.0f, 7.5f}) {
+        int checked = 0;
+        for (int i = 0; i < 4000; ++i) {
+            const glm::vec3 p(u(rng), u(rng), u(rng));
+            const double lp = glm::length(glm::dvec3(p));
+            if (lp > std::pow(2.0, 1.0 / (power - 1.0)) + 0.5) continue; // the ball's distance
+            const double r = lp;
+            const double theta = power * std::acos(double(p.z) / r);
+            const double phi = power * std::atan2(double(p.y), double(p.x));
+            const glm::dvec3 z1 = std::pow(r, double(power)) *
+                                      glm::dvec3(std::sin(theta) * std::cos(phi),
+                                                 std::sin(theta) * std::sin(phi), std::cos(theta)) +
+                                  glm::dvec3(p);
+            const double r1 = glm::length(z1);
+            if (r1 < 1.5) continue;
+            const double dr1 = power * std::pow(r, power - 1.0) + 1.0;
+            const double want = 0.5 * std::log(r1) * r1 / dr1;
+            CAPTURE(power, p.x, p.y, p.z, want);
+            CHECK_THAT(marcher::sdMandelbulb(p, power, 1, 2.0f),
+                       Catch::Matchers::WithinRel(want, 1e-4));
+            ++checked;
+        }
+        CHECK(checked > 300);
+    }
     // Only integer powers from 2 take it.
     CHECK(marcher::mandelbulb_integer_power(8.0f));
     CHECK(marcher::mandelbulb_integer_power(2.0f));

@@ -251,8 +251,10 @@ TEST_CASE("NaN distances take the scalar code's paths: the union's NaN rule, bou
 TEST_CASE("the Mandelbulb's lanes on the z axis, at the origin and at NaN, beside ordinary ones",
           "[simd]") {
     // The axis (rho = 0: phi taken as 0), the origin (r = 0: the orbit restarts at p every
-    // iteration), points whose orbit escapes at once and ones that never do, and NaN, mixed in
-    // one vector, so that each lane's mask leaves its neighbours' values alone.
+    // iteration; for an integer power a plain step from z = 0 gives the restart's bits too, so
+    // this checks the lanes around it more than the restart mask), points whose orbit escapes
+    // at once and ones that never do, and NaN, mixed in one vector, so that each lane's mask
+    // leaves its neighbours' values alone.
     test::SimdTargetGuard guard;
     std::vector<glm::vec3> points;
     const float nan = std::nanf("");
