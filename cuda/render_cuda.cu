@@ -11,10 +11,11 @@
 namespace cuda_backend {
 namespace {
 
-// The Program's header (counts, pointers, camera, background, noise table) lives in constant
-// memory, which broadcasts what every thread reads at once; its arrays (instructions,
-// materials, lights, expression code), as long as the scene needs, in global memory, where a
-// warp's threads reading the same instruction take one cached load. Stored as bytes (Program
+// The Program's header (counts, pointers, camera, background) lives in constant memory, which
+// broadcasts what every thread reads at once; its arrays (instructions, materials, lights,
+// expression code), as long as the scene needs, in global memory, where a warp's threads
+// reading the same instruction take one cached load; and so does a copy of its Perlin table,
+// which threads read at addresses of their own (marcher::noise_table). Stored as bytes (Program
 // has default member initialisers, which a __constant__ object may not).
 __constant__ alignas(16) unsigned char c_program[sizeof(marcher::Program)];
 static_assert(sizeof(marcher::Program) <= 64 * 1024, "the Program must fit in constant memory");
@@ -69,14 +70,16 @@ struct DeviceProgram {
     DeviceArray<marcher::ExprInstr> expr;
     DeviceArray<marcher::BvhNode> bvh_nodes;
     DeviceArray<marcher::BvhItem> bvh_items;
+    DeviceArray<marcher::PerlinTable> noise; // read by threads at scattered addresses (program.h)
     marcher::Program header;
     explicit DeviceProgram(const marcher::Program& p)
         : code(p.code, p.count), materials(p.materials, p.material_count),
           lights(p.lights, p.light_count), expr(p.expr, p.expr_count),
           bvh_nodes(p.bvh_nodes, p.bvh_node_count), bvh_items(p.bvh_items, p.bvh_item_count),
-          header(p) {
+          noise(&p.noise, 1), header(p) {
         header.code = code.ptr, header.materials = materials.ptr, header.lights = lights.ptr;
         header.expr = expr.ptr, header.bvh_nodes = bvh_nodes.ptr, header.bvh_items = bvh_items.ptr;
+        header.device_noise = noise.ptr;
     }
 };
 
@@ -87,7 +90,7 @@ size_t array_bytes(const marcher::Program& p) {
            size_t(p.light_count) * sizeof(marcher::Light) +
            size_t(p.expr_count) * sizeof(marcher::ExprInstr) +
            size_t(p.bvh_node_count) * sizeof(marcher::BvhNode) +
-           size_t(p.bvh_item_count) * sizeof(marcher::BvhItem);
+           size_t(p.bvh_item_count) * sizeof(marcher::BvhItem) + sizeof(marcher::PerlinTable);
 }
 
 // One CUDA event, destroyed on every path (also when its partner's creation throws).

@@ -7,6 +7,7 @@
 // and gets values bit-identical to these with exact gradients.
 #pragma once
 
+#include "marcher/bound_vote.h"
 #include "marcher/csg.h"
 #include "marcher/expr_eval.h"
 #include "marcher/program.h"
@@ -55,7 +56,7 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
         const float reach = glm::abs(a.y) * kPerlinBound;
         const S v = len - (a.x + reach) > reach
                         ? S(0.0f)
-                        : sdPerlinSphere(prog.noise, p, a.x, a.y, a.z, int(a.w));
+                        : sdPerlinSphere(noise_table(prog), p, a.x, a.y, a.z, int(a.w));
         d = displaced_bound(len, a.x, reach, v, in.inv_lipschitz);
     } else if constexpr (op == Op::Function) {
         // f / L bounds the distance to the zero set S only where L bounds |grad f| on the
@@ -76,10 +77,11 @@ MARCH_HD inline scalar_of<V3> eval_local(const Program& prog, const Instr& in, V
         if (far > 0.1f * r)
             d = far;
         else if (far > 0.0f)
-            d = math::max(far, expr_eval(prog.expr, function_code(in), prog.noise, p * (r / len)) *
-                                   in.inv_lipschitz * (1.0f - far * (10.0f / r)));
+            d = math::max(
+                far, expr_eval(prog.expr, function_code(in), noise_table(prog), p * (r / len)) *
+                         in.inv_lipschitz * (1.0f - far * (10.0f / r)));
         else
-            d = expr_eval(prog.expr, function_code(in), prog.noise, p) * in.inv_lipschitz;
+            d = expr_eval(prog.expr, function_code(in), noise_table(prog), p) * in.inv_lipschitz;
     } else // an estimate, not a bound: stepped by a factor below 1 (compile.cpp)
         d = sdMandelbulb(p, a.x, int(a.y), a.z, in.inv_lipschitz);
     return d * in.xf.scale;
@@ -172,40 +174,46 @@ MARCH_HD inline auto dispatch(Op op, F&& f) {
 
 // Code [begin, end) at p, with a stack of its own. kTop: the program's own code, where a
 // BvhUnion may stand; its operands' blocks are evaluated with kTop = false (they hold none).
-template <bool kTop>
+// Bounds skip per warp on the GPU (bound_vote.h); Vote is WarpVote but in its tests.
+template <bool kTop, class Vote = WarpVote>
 MARCH_HD inline Sample evaluate_range(const Program& prog, int begin, int end, glm::vec3 p,
                                       int* visits) {
+    const Sample skipped{kFarAway, -1};
     Sample stack[kMaxStack];
+    DeferredSkips deferred;
     int sp = 0;
     for (int i = begin; i < end; ++i) {
         const Instr& in = prog.code[i];
         if (in.op == Op::Bound) {
-            if (bound_skips(bound_distance(in, p), stack[sp - 1].d)) {
-                stack[sp++] = Sample{kFarAway, -1};
+            if (deferred.group_skips<Vote>(bound_skips(bound_distance(in, p), stack[sp - 1].d), in,
+                                           i)) {
+                stack[sp++] = skipped;
                 i += in.skip;
             }
-            continue;
-        }
-        if constexpr (kTop) {
-            if (in.op == Op::BvhUnion) {
+        } else if (kTop && in.op == Op::BvhUnion) {
+            if constexpr (kTop) {
+                int* counted = deferred.pending() ? nullptr : visits;
                 stack[sp++] = bvh_union(
-                    bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, Sample{kFarAway, -1},
-                    [&](int b, int e) { return evaluate_range<false>(prog, b, e, p, visits); },
-                    visits);
+                    bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, skipped,
+                    [&](int b, int e) {
+                        return evaluate_range<false, Vote>(prog, b, e, p, counted);
+                    },
+                    counted);
                 i += in.skip;
-                continue;
             }
+        } else {
+            dispatch(in.op, [&]<Op op>() {
+                if constexpr (is_leaf(op)) {
+                    stack[sp++] = Sample{eval_primitive<op>(prog, in, p), i};
+                } else if constexpr (is_combinator(op)) {
+                    --sp;
+                    stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
+                }
+            });
         }
-        dispatch(in.op, [&]<Op op>() {
-            if constexpr (is_leaf(op)) {
-                stack[sp++] = Sample{eval_primitive<op>(prog, in, p), i};
-            } else if constexpr (is_combinator(op)) {
-                --sp;
-                stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
-            }
-        });
+        deferred.settle(i, stack[sp - 1], skipped);
     }
-    return sp > 0 ? stack[0] : Sample{kFarAway, -1};
+    return sp > 0 ? stack[0] : skipped;
 }
 
 MARCH_HD inline Sample evaluate(const Program& prog, glm::vec3 p) {

@@ -44,42 +44,43 @@ MARCH_HD inline Dual eval_primitive_with_gradient(const Program& prog, const Ins
     return {d.v, in.translate_only ? d.g : d.g * in.xf.to_local};
 }
 
-// Code [begin, end) at p, as eval.h's evaluate_range.
-template <bool kTop>
+// Code [begin, end) at p, as eval.h's evaluate_range (Bounds voted per warp alike).
+template <bool kTop, class Vote = WarpVote>
 MARCH_HD inline DualSample evaluate_range_with_gradient(const Program& prog, int begin, int end,
                                                         glm::vec3 p) {
+    const DualSample skipped{Dual(kFarAway), -1};
     DualSample stack[kMaxStack];
+    DeferredSkips deferred;
     int sp = 0;
     for (int i = begin; i < end; ++i) {
         const Instr& in = prog.code[i];
         if (in.op == Op::Bound) {
-            if (bound_skips(bound_distance(in, p), stack[sp - 1].d.v)) {
-                stack[sp++] = DualSample{Dual(kFarAway), -1};
+            if (deferred.group_skips<Vote>(bound_skips(bound_distance(in, p), stack[sp - 1].d.v),
+                                           in, i)) {
+                stack[sp++] = skipped;
                 i += in.skip;
             }
-            continue;
-        }
-        if constexpr (kTop) {
-            if (in.op == Op::BvhUnion) {
-                stack[sp++] =
-                    bvh_union(bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p,
-                              DualSample{Dual(kFarAway), -1}, [&](int b, int e) {
-                                  return evaluate_range_with_gradient<false>(prog, b, e, p);
-                              });
+        } else if (kTop && in.op == Op::BvhUnion) {
+            if constexpr (kTop) {
+                stack[sp++] = bvh_union(
+                    bvh_ref(in), prog.bvh_nodes, prog.bvh_items, p, skipped, [&](int b, int e) {
+                        return evaluate_range_with_gradient<false, Vote>(prog, b, e, p);
+                    });
                 i += in.skip;
-                continue;
             }
+        } else {
+            dispatch(in.op, [&]<Op op>() {
+                if constexpr (is_leaf(op)) {
+                    stack[sp++] = DualSample{eval_primitive_with_gradient<op>(prog, in, p), i};
+                } else if constexpr (is_combinator(op)) {
+                    --sp;
+                    stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
+                }
+            });
         }
-        dispatch(in.op, [&]<Op op>() {
-            if constexpr (is_leaf(op)) {
-                stack[sp++] = DualSample{eval_primitive_with_gradient<op>(prog, in, p), i};
-            } else if constexpr (is_combinator(op)) {
-                --sp;
-                stack[sp - 1] = combine_op<op>(in.param.x, stack[sp - 1], stack[sp]);
-            }
-        });
+        deferred.settle(i, stack[sp - 1], skipped);
     }
-    return sp > 0 ? stack[0] : DualSample{Dual(kFarAway), -1};
+    return sp > 0 ? stack[0] : skipped;
 }
 
 MARCH_HD inline GradSample evaluate_with_gradient(const Program& prog, glm::vec3 p) {

@@ -162,25 +162,25 @@ MARCH_HD inline void combine_lines(const SegmentSample& a, const SegmentSample& 
 }
 
 // Code [begin, end) on the segment, as eval.h's evaluate_range.
-template <bool kTop>
+template <bool kTop, class Vote = WarpVote>
 MARCH_HD inline SegmentSample evaluate_segment_range(const Program& prog, int begin, int end,
                                                      const RaySegment& seg, const TracerParams& tp,
                                                      int* visits = nullptr) {
     const SegmentSample left_out{kFarAway, -1, INFINITY, -INFINITY};
     const SegmentReach reach{seg.s, tp.check_segment_skip};
     SegmentSample stack[kMaxStack];
+    DeferredSkips deferred; // Bounds voted per warp, as eval.h's evaluate_range
     int sp = 0;
     for (int i = begin; i < end; ++i) {
         const Instr& in = prog.code[i];
         if (in.op == Op::Bound) {
-            if (bound_distance(in, seg.p) > reach(stack[sp - 1])) {
+            if (deferred.group_skips<Vote>(bound_distance(in, seg.p) > reach(stack[sp - 1]), in,
+                                           i)) {
                 stack[sp++] = left_out;
                 i += in.skip;
             }
-            continue;
-        }
-        if constexpr (kTop) {
-            if (in.op == Op::BvhUnion) {
+        } else if (kTop && in.op == Op::BvhUnion) {
+            if constexpr (kTop) {
                 // the union's lower line, as a hard union's, over every visited operand (each
                 // moved to the best value at its visit, which the final one is at most, so
                 // they only get lower); those left out stay above the best: slope 0
@@ -188,33 +188,35 @@ MARCH_HD inline SegmentSample evaluate_segment_range(const Program& prog, int be
                 SegmentSample r = bvh_union(
                     bvh_ref(in), prog.bvh_nodes, prog.bvh_items, seg.p, left_out,
                     [&](int b, int e) {
-                        const SegmentSample c = evaluate_segment_range<false>(prog, b, e, seg, tp);
+                        const SegmentSample c =
+                            evaluate_segment_range<false, Vote>(prog, b, e, seg, tp);
                         best = glm::min(best, c.d);
                         lo = glm::min(lo, moved_slope(c.lo, c.d, best, seg.s));
                         return c;
                     },
-                    visits, reach);
+                    deferred.pending() ? nullptr : visits, reach);
                 r.lo = lo;
                 stack[sp++] = r;
                 i += in.skip;
-                continue;
             }
+        } else {
+            dispatch(in.op, [&]<Op op>() {
+                if constexpr (is_leaf(op)) {
+                    stack[sp++] = segment_leaf<op>(prog, in, i, seg, tp);
+                } else if constexpr (is_combinator(op)) {
+                    --sp;
+                    const SegmentSample a = stack[sp - 1], b = stack[sp];
+                    const Sample c =
+                        combine_op<op>(in.param.x, Sample{a.d, a.leaf}, Sample{b.d, b.leaf});
+                    constexpr bool carved = op == Op::Difference || op == Op::SmoothDifference;
+                    const SegmentSample nb = carved ? SegmentSample{-b.d, b.leaf, -b.hi, -b.lo} : b;
+                    SegmentSample r{c.d, c.leaf, 0.0f, 0.0f};
+                    combine_lines<op>(a, nb, c.d, seg.s, r);
+                    stack[sp - 1] = r;
+                }
+            });
         }
-        dispatch(in.op, [&]<Op op>() {
-            if constexpr (is_leaf(op)) {
-                stack[sp++] = segment_leaf<op>(prog, in, i, seg, tp);
-            } else if constexpr (is_combinator(op)) {
-                --sp;
-                const SegmentSample a = stack[sp - 1], b = stack[sp];
-                const Sample c =
-                    combine_op<op>(in.param.x, Sample{a.d, a.leaf}, Sample{b.d, b.leaf});
-                constexpr bool carved = op == Op::Difference || op == Op::SmoothDifference;
-                const SegmentSample nb = carved ? SegmentSample{-b.d, b.leaf, -b.hi, -b.lo} : b;
-                SegmentSample r{c.d, c.leaf, 0.0f, 0.0f};
-                combine_lines<op>(a, nb, c.d, seg.s, r);
-                stack[sp - 1] = r;
-            }
-        });
+        deferred.settle(i, stack[sp - 1], left_out);
     }
     return sp > 0 ? stack[0] : SegmentSample{kFarAway, -1, -1.0f, 1.0f};
 }

@@ -32,7 +32,8 @@ MARCH_HD inline void shade_trace(const Program& prog, const Ray& ray, Trace& tr)
     }
     const Material& m = prog.materials[prog.code[tr.leaf].material];
     if (m.is_cloud()) {
-        const float t = cloud_value(m, prog.noise, ray.origin + tr.t * ray.dir, ray.dir, tr.steps);
+        const float t =
+            cloud_value(m, noise_table(prog), ray.origin + tr.t * ray.dir, ray.dir, tr.steps);
         tr.color = glm::mix(background, m.color, t);
         return;
     }

@@ -128,6 +128,9 @@ struct Program {
     glm::vec3 ambient{1.0f};
     Background background;
     PerlinTable noise; // for Perlin-displaced surfaces, noise() in functions, Perlin clouds
+    // The CUDA backend's copy of `noise` in global memory (noise_table says why); null on the
+    // CPU, which reads `noise` itself.
+    const PerlinTable* device_noise = nullptr;
 
     // The code of every Function leaf, one pool (expr_code.h says why).
     int expr_count = 0;
@@ -141,5 +144,18 @@ struct Program {
 
     CameraPose camera; // the image size, spp and seed are the render's (frame.h)
 };
+
+// The Perlin table an evaluation reads: the Program's own on the CPU, and on the GPU the
+// backend's copy in global memory. The header, `noise` included, lives in constant memory
+// there (cuda/render_cuda.cu), which serves one address per warp at a time: a lattice hash is
+// a different address in every thread, so a warp's 32 reads of it would be 32 serialised
+// transactions, where global memory serves them through the L1 cache together.
+MARCH_HD inline const PerlinTable& noise_table(const Program& p) {
+#ifdef __CUDA_ARCH__
+    return *p.device_noise;
+#else
+    return p.noise;
+#endif
+}
 
 } // namespace marcher

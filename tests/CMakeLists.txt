@@ -141,6 +141,7 @@ marchlab_test(marcher_tests marcher
   marcher/noise_test.cpp
   marcher/sdf_procedural_test.cpp
   marcher/cloud_test.cpp
+  marcher/bound_vote_test.cpp
   marcher/bounds_test.cpp
   marcher/gradient_test.cpp
   marcher/refine_test.cpp
