@@ -8,7 +8,28 @@
 #include <cstdio>
 #include <vector>
 
+// This file is compiled twice (cuda/CMakeLists.txt): as the exact build, which also holds the
+// public entry points and dispatches by Build, and with MARCHLAB_CUDA_FAST as the fast one. Each
+// compilation's kernel, constant memory and launch are its own (internal linkage); they meet in
+// the functions named by MARCHLAB_CUDA_ENTRY.
+#ifdef MARCHLAB_CUDA_FAST
+#define MARCHLAB_CUDA_ENTRY(name) name##_fast
+#else
+#define MARCHLAB_CUDA_ENTRY(name) name##_exact
+#endif
+
 namespace cuda_backend {
+namespace detail {
+KernelResources kernel_resources_exact(Block block);
+KernelResources kernel_resources_fast(Block block);
+Timing render_cuda_exact(const marcher::Program& prog, const marcher::MarchParams& mp,
+                         const marcher::RenderSettings& settings, const image::View& host,
+                         Block block);
+Timing render_cuda_fast(const marcher::Program& prog, const marcher::MarchParams& mp,
+                        const marcher::RenderSettings& settings, const image::View& host,
+                        Block block);
+} // namespace detail
+
 namespace {
 
 // The Program's header (counts, pointers, camera, background) lives in constant memory, which
@@ -115,6 +136,19 @@ __global__ void render_kernel(marcher::Frame frame, marcher::MarchParams mp, ima
 
 } // namespace
 
+#ifndef MARCHLAB_CUDA_FAST
+KernelResources kernel_resources(Block block, Build build) {
+    return build == Build::Fast ? detail::kernel_resources_fast(block)
+                                : detail::kernel_resources_exact(block);
+}
+
+Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
+                   const marcher::RenderSettings& settings, const image::View& host, Block block,
+                   Build build) {
+    return build == Build::Fast ? detail::render_cuda_fast(prog, mp, settings, host, block)
+                                : detail::render_cuda_exact(prog, mp, settings, host, block);
+}
+
 Device probe() {
     Device d;
     int count = 0;
@@ -148,7 +182,9 @@ Device probe() {
     return d;
 }
 
-KernelResources kernel_resources(Block block) {
+#endif // MARCHLAB_CUDA_FAST
+
+KernelResources detail::MARCHLAB_CUDA_ENTRY(kernel_resources)(Block block) {
     cudaFuncAttributes attr{};
     check(cudaFuncGetAttributes(&attr, render_kernel), "cudaFuncGetAttributes");
     KernelResources r;
@@ -169,8 +205,10 @@ KernelResources kernel_resources(Block block) {
     return r;
 }
 
-Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
-                   const marcher::RenderSettings& settings, const image::View& host, Block block) {
+Timing detail::MARCHLAB_CUDA_ENTRY(render_cuda)(const marcher::Program& prog,
+                                                const marcher::MarchParams& mp,
+                                                const marcher::RenderSettings& settings,
+                                                const image::View& host, Block block) {
     marcher::Frame frame;
     try {
         frame = marcher::make_frame(prog, settings);
@@ -186,7 +224,7 @@ Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                         " is not a valid thread block (1 to 1024 threads)");
     // A block the kernel's registers do not allow fails at launch with "too many resources
     // requested"; say which limit instead.
-    const KernelResources res = kernel_resources(block);
+    const KernelResources res = detail::MARCHLAB_CUDA_ENTRY(kernel_resources)(block);
     if (block.x * block.y > res.max_block_threads)
         throw CudaError("CUDA backend: block " + shape + " has " +
                         std::to_string(block.x * block.y) + " threads; the render kernel uses " +

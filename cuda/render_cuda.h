@@ -43,6 +43,17 @@ struct Block {
     int x = 8, y = 8; // threads per block; the paper's best was 8x8
 };
 
+// Which compilation of the kernel runs (cuda/CMakeLists.txt). Exact: the one every image of
+// marchlab is made with: no fused multiply-adds (--fmad=false), IEEE division and square root,
+// denormals kept, so its images equal the CPU's up to the math libraries' last bits. Fast: the
+// same source under nvcc's --use_fast_math (fused multiply-adds, approximate division, square
+// root and transcendentals, denormals flushed to zero), for sm_90 only; timed beside the exact
+// one in the speedup table, which states how far its images are from the CPU's.
+enum class Build { Exact, Fast };
+inline const char* build_name(Build b) {
+    return b == Build::Fast ? "fast" : "exact";
+}
+
 struct Timing {
     double kernel_ms = 0.0; // CUDA events around the render kernel alone
     double total_ms = 0.0;  // including uploads, downloads, allocation
@@ -58,12 +69,12 @@ struct KernelResources {
     int blocks_per_sm = 0;     // resident blocks of this shape per SM; 0 if it cannot launch
     double theoretical_occupancy_pct = 0.0; // resident warps over the SM's maximum
 };
-KernelResources kernel_resources(Block block);
+KernelResources kernel_resources(Block block, Build build = Build::Exact);
 
 // Renders into host planes (the same contract as render_cpu, settings and size included).
 // Throws CudaError.
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                    const marcher::RenderSettings& settings, const image::View& host_out,
-                   Block block = {});
+                   Block block = {}, Build build = Build::Exact);
 
 } // namespace cuda_backend

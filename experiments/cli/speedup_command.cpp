@@ -32,6 +32,7 @@ struct SpeedupArgs {
     std::string out;   // locations::default_out("speedup") when empty
     std::vector<int> sizes = {256, 512, 1024};
     std::vector<std::string> blocks = {"8x8", "16x16", "32x8", "128x1", "256x1"};
+    std::vector<std::string> builds = {"exact", "fast"}; // cuda_backend::Build by name
     int spp = 8;
     int runs = 10;
     int cpu_runs = 3;
@@ -82,11 +83,11 @@ std::vector<std::string> typed_march_options(const CLI::App& cmd) {
 std::vector<std::string> profile_args(const SpeedupArgs& a, const std::vector<std::string>& march,
                                       int size, const std::string& block,
                                       const std::string& scratch) {
-    std::vector<std::string> args = {"speedup",  a.scene,     "--sizes",    std::to_string(size),
-                                     "--blocks", block,       "--spp",      std::to_string(a.spp),
-                                     "--runs",   "1",         "--cpu-runs", "0",
-                                     "--no-ncu", "--no-plot", "-q",         "--out",
-                                     scratch};
+    std::vector<std::string> args = {
+        "speedup",    a.scene, "--sizes",  std::to_string(size),  "--blocks", block,
+        "--builds",   "exact", "--spp",    std::to_string(a.spp), "--runs",   "1",
+        "--cpu-runs", "0",     "--no-ncu", "--no-plot",           "-q",       "--out",
+        scratch};
     args.insert(args.end(), march.begin(), march.end());
     return args;
 }
@@ -166,6 +167,10 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
     std::vector<Block> blocks;
     for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
     if (blocks.empty()) throw CommandError("--blocks: at least one block is needed");
+    std::vector<cuda_backend::Build> builds;
+    for (const auto& b : a.builds)
+        builds.push_back(b == "fast" ? cuda_backend::Build::Fast : cuda_backend::Build::Exact);
+    if (builds.empty()) throw CommandError("--builds: at least one build is needed");
     if (a.sizes.empty()) throw CommandError("--sizes: at least one size is needed");
     if (fs::exists(a.out) && !fs::is_directory(a.out))
         throw CommandError("--out " + a.out + ": exists and is not a directory");
@@ -195,6 +200,7 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
     rep.parameters = {{"scene", a.scene},
                       {"sizes", a.sizes},
                       {"blocks", a.blocks},
+                      {"builds", a.builds},
                       {"spp", a.spp},
                       {"gpu_runs", a.runs},
                       {"cpu_runs", a.cpu_runs},
@@ -249,48 +255,71 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
                         "GFLOP\n",
                         size, size, a.spp, res.serial_s.median(), res.parallel_s.median(), threads,
                         double(res.work.evaluations()) * double(rep.flops_per_evaluation) * 1e-9);
-        for (size_t i = 0; gpu.available && i < blocks.size(); ++i) {
-            speedup::GpuRow row;
-            row.block_x = blocks[i].x, row.block_y = blocks[i].y;
-            // A CUDA error in one configuration costs that row, not the other measurements.
+        for (size_t i = 0; gpu.available && i < blocks.size(); ++i)
+            for (const cuda_backend::Build build : builds) {
+                const std::string config = std::to_string(size) + "^2 " + a.blocks[i] + " " +
+                                           cuda_backend::build_name(build);
+                speedup::GpuRow row;
+                row.block_x = blocks[i].x, row.block_y = blocks[i].y, row.build = build;
+                // A CUDA error in one configuration costs that row, not the other measurements.
+                try {
+                    row.kernel_ms = speedup::time_gpu(*prog, mp, settings, row.block_x, row.block_y,
+                                                      a.runs, build);
+                } catch (const speedup::GpuError& e) {
+                    gpu_failures.push_back(config + ": " + e.what());
+                    notes.push_back("GPU row missing, " + gpu_failures.back());
+                    std::fprintf(stderr, "marchlab: %s\n", notes.back().c_str());
+                    continue;
+                }
+                row.occupancy = speedup::kernel_occupancy(row.block_x, row.block_y, build);
+                // ncu profiles the exact build: the profiled run is this command on one
+                // configuration, and its launches are the exact kernel's.
+                const int left = a.ncu_budget > 0 ? a.ncu_budget - int(ncu_seconds) : a.ncu_timeout;
+                if (build == cuda_backend::Build::Exact && !ncu.empty()) {
+                    if (left < 5) {
+                        if (!budget_spent)
+                            notes.push_back("ncu skipped from " + config +
+                                            " on: the --ncu-budget of " +
+                                            std::to_string(a.ncu_budget) + " s was spent");
+                        budget_spent = true;
+                    } else {
+                        const auto t0 = std::chrono::steady_clock::now();
+                        row.ncu = speedup::profile_render(
+                            ncu, self, profile_args(a, march_args, size, a.blocks[i], profile_dir),
+                            std::min(a.ncu_timeout, left));
+                        ncu_seconds +=
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                                .count();
+                        if (!row.ncu->ok)
+                            notes.push_back(config + ": ncu gave no metrics: " + row.ncu->error);
+                    }
+                }
+                if (!a.quiet)
+                    std::printf("%dx%d, block %s, %s build: kernel %.4f ms median [%.4f, %.4f], "
+                                "%d registers, theoretical occupancy %.1f %%%s\n",
+                                size, size, a.blocks[i].c_str(), cuda_backend::build_name(build),
+                                row.kernel_ms.median(), row.kernel_ms.min(), row.kernel_ms.max(),
+                                row.occupancy ? row.occupancy->registers : 0,
+                                row.occupancy ? row.occupancy->theoretical_occupancy_pct : 0.0,
+                                row.ncu && row.ncu->ok ? ", ncu ok" : "");
+                res.gpu.push_back(row);
+            }
+        // each build's image against the CPU's, once per size
+        for (const cuda_backend::Build build : builds) {
+            if (!gpu.available) break;
+            speedup::SizeResult::Agreement ag;
+            ag.build = build;
             try {
-                row.kernel_ms =
-                    speedup::time_gpu(*prog, mp, settings, row.block_x, row.block_y, a.runs);
+                ag.diff = speedup::gpu_against_cpu(*prog, mp, settings, build);
             } catch (const speedup::GpuError& e) {
-                gpu_failures.push_back(std::to_string(size) + "^2 " + a.blocks[i] + ": " +
-                                       e.what());
-                notes.push_back("GPU row missing, " + gpu_failures.back());
-                std::fprintf(stderr, "marchlab: %s\n", notes.back().c_str());
-                continue;
+                ag.error = e.what();
             }
-            row.occupancy = speedup::kernel_occupancy(row.block_x, row.block_y);
-            const int left = a.ncu_budget > 0 ? a.ncu_budget - int(ncu_seconds) : a.ncu_timeout;
-            if (!ncu.empty() && left < 5) {
-                if (!budget_spent)
-                    notes.push_back("ncu skipped from " + std::to_string(size) + "^2 " +
-                                    a.blocks[i] + " on: the --ncu-budget of " +
-                                    std::to_string(a.ncu_budget) + " s was spent");
-                budget_spent = true;
-            } else if (!ncu.empty()) {
-                const auto t0 = std::chrono::steady_clock::now();
-                row.ncu = speedup::profile_render(
-                    ncu, self, profile_args(a, march_args, size, a.blocks[i], profile_dir),
-                    std::min(a.ncu_timeout, left));
-                ncu_seconds +=
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                if (!row.ncu->ok)
-                    notes.push_back(std::to_string(size) + "^2 " + a.blocks[i] +
-                                    ": ncu gave no metrics: " + row.ncu->error);
-            }
-            if (!a.quiet)
-                std::printf("%dx%d, block %s: kernel %.4f ms median [%.4f, %.4f], %d registers, "
-                            "theoretical occupancy %.1f %%%s\n",
-                            size, size, a.blocks[i].c_str(), row.kernel_ms.median(),
-                            row.kernel_ms.min(), row.kernel_ms.max(),
-                            row.occupancy ? row.occupancy->registers : 0,
-                            row.occupancy ? row.occupancy->theoretical_occupancy_pct : 0.0,
-                            row.ncu && row.ncu->ok ? ", ncu ok" : "");
-            res.gpu.push_back(row);
+            if (!a.quiet && ag.error.empty())
+                std::printf("%dx%d, %s build against the CPU: max |d rgb| %.3g, mean %.3g, "
+                            "%.4f %% of channels over 1/255\n",
+                            size, size, cuda_backend::build_name(build), ag.diff.max_abs,
+                            ag.diff.mean_abs, 100.0 * ag.diff.share_over_1_255);
+            res.agreement.push_back(ag);
         }
         rep.sizes.push_back(res);
     }
@@ -328,6 +357,12 @@ void add_speedup_command(CLI::App& app, const Invocation& inv) {
         ->capture_default_str();
     cmd->add_option("--blocks", args->blocks, "CUDA thread blocks, WxH (1 to 1024 threads)")
         ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--builds", args->builds,
+                    "Compilations of the CUDA kernel to time: exact (no FMA, IEEE division and "
+                    "sqrt; marchlab's images) and fast (--use_fast_math)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"exact", "fast"}))
         ->capture_default_str();
     cmd->add_option("--spp", args->spp, "Samples per pixel")
         ->transform(cli::int_range(1, 65536))

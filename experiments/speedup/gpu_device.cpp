@@ -12,16 +12,17 @@ GpuDevice probe_gpu() {
 #endif
 }
 
-std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y) {
+std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y,
+                                                cuda_backend::Build build) {
 #ifdef MARCHLAB_HAVE_CUDA
     if (!cuda_backend::probe().available) return std::nullopt;
     try {
-        return cuda_backend::kernel_resources({block_x, block_y});
+        return cuda_backend::kernel_resources({block_x, block_y}, build);
     } catch (const cuda_backend::CudaError&) {
         return std::nullopt;
     }
 #else
-    (void)block_x, (void)block_y;
+    (void)block_x, (void)block_y, (void)build;
     return std::nullopt;
 #endif
 }

@@ -19,7 +19,8 @@ GpuDevice probe_gpu();
 // The render kernel's registers and local memory, and the theoretical occupancy of one block
 // shape from the CUDA occupancy API (cuda_backend::kernel_resources). Absent without a usable
 // GPU.
-std::optional<KernelOccupancy> kernel_occupancy(int block_x, int block_y);
+std::optional<KernelOccupancy>
+kernel_occupancy(int block_x, int block_y, cuda_backend::Build build = cuda_backend::Build::Exact);
 
 // FP32 lanes per SM by compute capability (CUDA Programming Guide, arithmetic instruction
 // throughput): 64 on sm_60, sm_70/72/75 and sm_80 (A100), 128 on sm_61/62 and on sm_86 and

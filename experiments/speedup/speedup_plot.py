@@ -2,8 +2,9 @@
 """Draws the speedup table (table.csv written by `marchlab speedup`) as a PNG.
 
 With GPU rows: speedup over the serial CPU marcher (left) and over the parallel one (right)
-against resolution, one line per thread block. Without GPU rows: the serial and parallel CPU
-render times per resolution, and the note saying why the GPU rows are missing.
+against resolution, one line per thread block and kernel build (exact solid, fast dashed).
+Without GPU rows: the serial and parallel CPU render times per resolution, and the note saying
+why the GPU rows are missing.
 
 Usage: speedup_plot.py TABLE_CSV OUT_PNG
 """
@@ -31,15 +32,18 @@ def main(csv_path, png_path):
         for ax, col, what in ((axes[0], "speedup_vs_serial", "serial (1 thread)"),
                               (axes[1], "speedup_vs_parallel",
                                f"parallel ({rows[0]['cpu_threads']} threads)")):
-            for block in dict.fromkeys(r["block"] for r in gpu):
-                pts = sorted((side(r), float(r[col])) for r in gpu if r["block"] == block)
-                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=block)
+            # one line per block and build: the exact build solid, the fast one dashed
+            for block, build in dict.fromkeys((r["block"], r.get("build", "exact")) for r in gpu):
+                pts = sorted((side(r), float(r[col])) for r in gpu
+                             if r["block"] == block and r.get("build", "exact") == build)
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o",
+                        linestyle="--" if build == "fast" else "-", label=f"{block} {build}")
             ax.set_xscale("log", base=2)
             ax.set_xticks(sizes, [f"{s}²" for s in sizes])
             ax.set_xlabel("resolution")
             ax.set_ylabel(f"GPU kernel speedup over CPU {what}")
             ax.grid(True, alpha=0.3)
-            ax.legend(title="block")
+            ax.legend(title="block, build")
         fig.suptitle(f"Speedup of the CUDA render kernel, {spp} spp")
     else:
         fig, ax = plt.subplots(figsize=(6.5, 4.2))

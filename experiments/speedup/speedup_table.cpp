@@ -32,7 +32,7 @@ std::string seconds(const Timings& t, const char* format) {
 
 // Every quantity of one table row; GPU fields empty for a CPU-only row.
 struct Cells {
-    std::string block, gpu_med, gpu_min, gpu_max, vs_serial, vs_parallel, branch, achieved,
+    std::string block, build, gpu_med, gpu_min, gpu_max, vs_serial, vs_parallel, branch, achieved,
         theoretical, registers, local_bytes, api_occupancy, gflops, peak_pct;
 };
 
@@ -40,6 +40,7 @@ Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
     Cells c;
     if (!g) return c;
     c.block = block_name(*g);
+    c.build = cuda_backend::build_name(g->build);
     const double ms = g->kernel_ms.median();
     c.gpu_med = fmt("%.4f", ms), c.gpu_min = fmt("%.4f", g->kernel_ms.min());
     c.gpu_max = fmt("%.4f", g->kernel_ms.max());
@@ -63,6 +64,19 @@ Cells cells(const Report& r, const SizeResult& s, const GpuRow* g) {
     return c;
 }
 
+nlohmann::json agreement_json(const SizeResult& s) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& a : s.agreement)
+        out.push_back(
+            a.error.empty()
+                ? nlohmann::json{{"build", cuda_backend::build_name(a.build)},
+                                 {"max_abs", a.diff.max_abs},
+                                 {"mean_abs", a.diff.mean_abs},
+                                 {"share_over_1_255", a.diff.share_over_1_255}}
+                : nlohmann::json{{"build", cuda_backend::build_name(a.build)}, {"error", a.error}});
+    return out;
+}
+
 } // namespace
 
 bool Report::has_gpu_rows() const {
@@ -73,7 +87,7 @@ bool Report::has_gpu_rows() const {
 
 std::string to_csv(const Report& r) {
     std::ostringstream o;
-    o << "resolution,block,spp,gpu_kernel_ms_median,gpu_kernel_ms_min,gpu_kernel_ms_max,"
+    o << "resolution,block,build,spp,gpu_kernel_ms_median,gpu_kernel_ms_min,gpu_kernel_ms_max,"
          "cpu_serial_s,cpu_parallel_s,cpu_threads,speedup_vs_serial,speedup_vs_parallel,"
          "branch_efficiency_pct,achieved_occupancy_pct,theoretical_occupancy_pct,"
          "registers_per_thread,local_bytes_per_thread,api_theoretical_occupancy_pct,"
@@ -81,13 +95,14 @@ std::string to_csv(const Report& r) {
     for (const auto& s : r.sizes) {
         auto row = [&](const GpuRow* g) {
             const Cells c = cells(r, s, g);
-            o << s.size << "x" << s.size << "," << c.block << "," << r.spp << "," << c.gpu_med
-              << "," << c.gpu_min << "," << c.gpu_max << "," << seconds(s.serial_s, "%.4f") << ","
-              << seconds(s.parallel_s, "%.4f") << "," << r.threads << "," << c.vs_serial << ","
-              << c.vs_parallel << "," << c.branch << "," << c.achieved << "," << c.theoretical
-              << "," << c.registers << "," << c.local_bytes << "," << c.api_occupancy << ","
-              << s.work.evaluations() << "," << fmt("%.3f", gflop(r, s)) << "," << c.gflops << ","
-              << c.peak_pct << "," << csv_quote(g ? "" : r.gpu_missing) << "\n";
+            o << s.size << "x" << s.size << "," << c.block << "," << c.build << "," << r.spp << ","
+              << c.gpu_med << "," << c.gpu_min << "," << c.gpu_max << ","
+              << seconds(s.serial_s, "%.4f") << "," << seconds(s.parallel_s, "%.4f") << ","
+              << r.threads << "," << c.vs_serial << "," << c.vs_parallel << "," << c.branch << ","
+              << c.achieved << "," << c.theoretical << "," << c.registers << "," << c.local_bytes
+              << "," << c.api_occupancy << "," << s.work.evaluations() << ","
+              << fmt("%.3f", gflop(r, s)) << "," << c.gflops << "," << c.peak_pct << ","
+              << csv_quote(g ? "" : r.gpu_missing) << "\n";
         };
         if (s.gpu.empty()) row(nullptr);
         for (const auto& g : s.gpu) row(&g);
@@ -105,16 +120,16 @@ std::string to_markdown(const Report& r) {
       << "- device: " << r.device << "\n"
       << "- date: " << r.date << "\n"
       << "- parameters: `" << r.parameters.dump() << "`\n\n";
-    o << "| Resolution | Block | spp | GPU kernel ms, median [min, max] | CPU serial s | CPU "
-         "parallel s | Speedup vs serial | Speedup vs parallel | Branch eff. % | A/T occupancy % "
-         "| Regs, theor. occupancy % (API) | GFLOP | GFLOP/s | % FP32 peak |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    o << "| Resolution | Block | Build | spp | GPU kernel ms, median [min, max] | CPU serial s | "
+         "CPU parallel s | Speedup vs serial | Speedup vs parallel | Branch eff. % | A/T "
+         "occupancy % | Regs, theor. occupancy % (API) | GFLOP | GFLOP/s | % FP32 peak |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : r.sizes) {
         auto row = [&](const GpuRow* g) {
             const Cells c = cells(r, s, g);
             const auto dash = [](const std::string& v) { return v.empty() ? "-" : v; };
-            o << "| " << s.size << "x" << s.size << " | " << dash(c.block) << " | " << r.spp
-              << " | "
+            o << "| " << s.size << "x" << s.size << " | " << dash(c.block) << " | " << dash(c.build)
+              << " | " << r.spp << " | "
               << (g ? c.gpu_med + " [" + c.gpu_min + ", " + c.gpu_max + "]" : std::string("-"))
               << " | " << dash(seconds(s.serial_s, "%.3f")) << " | "
               << dash(seconds(s.parallel_s, "%.3f")) << " | " << dash(c.vs_serial) << " | "
@@ -144,6 +159,27 @@ std::string to_markdown(const Report& r) {
           << s.work.march_evaluations << " | " << s.work.hits << " | "
           << s.work.gradient_evaluations << " | " << s.work.probe_evaluations << " | "
           << s.work.evaluations() << " | " << fmt("%.3f", gflop(r, s)) << " |\n";
+    bool any_agreement = false;
+    for (const auto& s : r.sizes) any_agreement |= !s.agreement.empty();
+    if (any_agreement) {
+        o << "\n## GPU images against the CPU's\n\n"
+          << "Each build's colour image (block 8x8) against render_cpu's, channel by channel: "
+             "the exact build should differ only where the math libraries round differently; "
+             "the fast one (`--use_fast_math`) as its approximations move it.\n\n"
+          << "| Resolution | Build | max abs difference | mean abs difference | channels off by "
+             "> 1/255 |\n"
+          << "|---|---|---|---|---|\n";
+        for (const auto& s : r.sizes)
+            for (const auto& a : s.agreement) {
+                o << "| " << s.size << "x" << s.size << " | " << cuda_backend::build_name(a.build)
+                  << " | ";
+                if (!a.error.empty())
+                    o << "not measured: " << a.error << " | - | - |\n";
+                else
+                    o << fmt("%.3g", a.diff.max_abs) << " | " << fmt("%.3g", a.diff.mean_abs)
+                      << " | " << fmt("%.4f %%", 100.0 * a.diff.share_over_1_255) << " |\n";
+            }
+    }
     o << "\nFP32 peak: "
       << (r.fp32_peak_gflops > 0.0 ? fmt("%.0f GFLOP/s", r.fp32_peak_gflops)
                                    : std::string("unknown (no GPU)"))
@@ -162,6 +198,7 @@ nlohmann::json to_json(const Report& r) {
         nlohmann::json gpu = nlohmann::json::array();
         for (const auto& g : s.gpu) {
             nlohmann::json j = {{"block", block_name(g)},
+                                {"build", cuda_backend::build_name(g.build)},
                                 {"kernel_ms", g.kernel_ms.samples},
                                 {"kernel_ms_median", g.kernel_ms.median()}};
             if (g.ncu)
@@ -193,7 +230,8 @@ nlohmann::json to_json(const Report& r) {
                            {"gradient_evaluation_cost", speedup::kGradientEvaluationCost},
                            {"evaluations", s.work.evaluations()},
                            {"gflop", gflop(r, s)}}},
-                         {"gpu", gpu}});
+                         {"gpu", gpu},
+                         {"agreement", agreement_json(s)}});
     }
     return {{"command", r.command},
             {"build", r.build},

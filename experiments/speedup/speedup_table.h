@@ -5,6 +5,7 @@
 #pragma once
 
 #include "experiments/speedup/gpu_device.h"
+#include "experiments/speedup/measure.h"
 #include "experiments/speedup/ncu_profile.h"
 #include "experiments/speedup/timings.h"
 #include "experiments/speedup/work_count.h"
@@ -19,6 +20,7 @@ namespace speedup {
 
 struct GpuRow {
     int block_x = 8, block_y = 8;
+    cuda_backend::Build build = cuda_backend::Build::Exact; // which compilation of the kernel
     Timings kernel_ms;
     std::optional<NcuMetrics> ncu;            // absent when ncu was not run
     std::optional<KernelOccupancy> occupancy; // registers, occupancy API; absent without a GPU
@@ -29,6 +31,13 @@ struct SizeResult {
     Timings serial_s, parallel_s;
     Work work;
     std::vector<GpuRow> gpu; // empty without a usable GPU
+    // Each GPU build's colour image against the CPU's at this size (measure.h), or why not.
+    struct Agreement {
+        cuda_backend::Build build = cuda_backend::Build::Exact;
+        ColourDifference diff;
+        std::string error; // non-empty: not measured, and why
+    };
+    std::vector<Agreement> agreement;
 };
 
 struct Report {

@@ -228,6 +228,12 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     g.ncu = m;
     g.occupancy = speedup::KernelOccupancy{72, 352, 896, 14, 43.75};
     s.gpu.push_back(g);
+    speedup::GpuRow fast;
+    fast.block_x = 16, fast.block_y = 4, fast.build = cuda_backend::Build::Fast;
+    fast.kernel_ms.samples = {1.0};
+    s.gpu.push_back(fast);
+    s.agreement.push_back({cuda_backend::Build::Exact, {1e-6, 2e-8, 0.0}, ""});
+    s.agreement.push_back({cuda_backend::Build::Fast, {0.25, 1e-3, 0.015}, ""});
     r.sizes.push_back(s);
 
     // 3 M march + 1 M central probes + 4 x 0.5 M gradient = 6,000,000 evaluations x 50 flops = 0.3
@@ -235,13 +241,20 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     // 200x the parallel one.
     const std::string md = speedup::to_markdown(r);
     CAPTURE(md);
-    CHECK(md.find("| 64x64 | 16x4 | 8 | 2.0000 [1.0000, 3.0000] | 0.800 | 0.400 | 400.0 | 200.0 "
-                  "| 97.50 | 30.25/43.75 | 72, 43.75 | 0.300 | 150.0 | 15.00 |") !=
+    CHECK(md.find("| 64x64 | 16x4 | exact | 8 | 2.0000 [1.0000, 3.0000] | 0.800 | 0.400 | 400.0 "
+                  "| 200.0 | 97.50 | 30.25/43.75 | 72, 43.75 | 0.300 | 150.0 | 15.00 |") !=
           std::string::npos);
+    // the fast build's row of the same block, 1 ms: twice the rate
+    CHECK(md.find("| 64x64 | 16x4 | fast | 8 | 1.0000 [1.0000, 1.0000] | 0.800 | 0.400 | 800.0 "
+                  "| 400.0 | - | - | - | 0.300 | 300.0 | 30.00 |") != std::string::npos);
+    // and both builds' images against the CPU's
+    CHECK(md.find("| 64x64 | exact | 1e-06 | 2e-08 | 0.0000 % |") != std::string::npos);
+    CHECK(md.find("| 64x64 | fast | 0.25 | 0.001 | 1.5000 % |") != std::string::npos);
     const auto csv = lines(speedup::to_csv(r));
-    REQUIRE(csv.size() == 2);
-    CHECK(csv[1] == "64x64,16x4,8,2.0000,1.0000,3.0000,0.8000,0.4000,2,400.0,200.0,97.50,30.25,"
-                    "43.75,72,352,43.75,6000000,0.300,150.0,15.00,");
+    REQUIRE(csv.size() == 3);
+    CHECK(csv[1] == "64x64,16x4,exact,8,2.0000,1.0000,3.0000,0.8000,0.4000,2,400.0,200.0,97.50,"
+                    "30.25,43.75,72,352,43.75,6000000,0.300,150.0,15.00,");
+    CHECK(csv[2].rfind("64x64,16x4,fast,8,1.0000,", 0) == 0);
     // Every CSV row has the header's column count.
     CHECK(std::count(csv[0].begin(), csv[0].end(), ',') ==
           std::count(csv[1].begin(), csv[1].end(), ','));
@@ -249,6 +262,19 @@ TEST_CASE("a GPU row's derived columns are worked out from its timings", "[speed
     CHECK(j["gpu_rows"] == true);
     CHECK(j["sizes"][0]["gpu"][0]["kernel"]["blocks_per_sm"] == 14);
     CHECK(j["sizes"][0]["gpu"][0]["kernel_ms_median"] == 2.0);
+    CHECK(j["sizes"][0]["gpu"][0]["build"] == "exact");
+    CHECK(j["sizes"][0]["gpu"][1]["build"] == "fast");
+    CHECK(j["sizes"][0]["agreement"][1]["share_over_1_255"] == 0.015);
+}
+
+TEST_CASE("colour differences: the largest, the mean and the share over 1/255", "[speedup]") {
+    const std::vector<float> a = {0.0f, 0.5f, 1.0f, 0.25f};
+    const std::vector<float> b = {0.0f, 0.5f + 1.0f / 256.0f, 0.75f, 0.25f};
+    const speedup::ColourDifference d = speedup::colour_difference(a, b);
+    CHECK(d.max_abs == Approx(0.25));
+    CHECK(d.mean_abs == Approx((1.0 / 256.0 + 0.25) / 4.0));
+    CHECK(d.share_over_1_255 == Approx(0.25)); // 1/256 is under 1/255; 0.25 is over
+    CHECK(speedup::colour_difference(a, a).max_abs == 0.0);
 }
 
 TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata", "[speedup][cli]") {
@@ -265,7 +291,7 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
 
     const auto csv = lines(read(out + "/table.csv"));
     REQUIRE(csv.size() >= 2);
-    CHECK(csv[0].rfind("resolution,block,spp,gpu_kernel_ms_median", 0) == 0);
+    CHECK(csv[0].rfind("resolution,block,build,spp,gpu_kernel_ms_median", 0) == 0);
     const nlohmann::json meta = nlohmann::json::parse(read(out + "/meta.json"));
     CHECK(meta["parameters"]["sizes"] == nlohmann::json::array({32}));
     CHECK(meta["sizes"][0]["work"]["evaluations"].get<long long>() > 32 * 32);
@@ -287,21 +313,22 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
     CHECK_FALSE(std::filesystem::exists(scratch + "/speedup.png"));
     const auto profiled_csv = lines(read(scratch + "/table.csv"));
     REQUIRE(profiled_csv.size() == 2);
-    // No CPU timings: the serial and parallel columns (7th and 8th) are empty, not zero.
+    // No CPU timings: the serial and parallel columns (8th and 9th) are empty, not zero.
     std::vector<std::string> cols;
     std::stringstream row(profiled_csv[1]);
     for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-    REQUIRE(cols.size() > 8);
-    CHECK(cols[6].empty());
+    REQUIRE(cols.size() > 9);
     CHECK(cols[7].empty());
+    CHECK(cols[8].empty());
 
     if (render::cuda_available()) {
-        REQUIRE(csv.size() == 2);
-        CHECK(csv[1].rfind("32x32,8x8,1,", 0) == 0);
+        REQUIRE(csv.size() == 3); // the exact and the fast build
+        CHECK(csv[1].rfind("32x32,8x8,exact,1,", 0) == 0);
+        CHECK(csv[2].rfind("32x32,8x8,fast,1,", 0) == 0);
     } else {
         // One CPU row, its GPU columns empty, and the reason stated in every output.
         REQUIRE(csv.size() == 2);
-        CHECK(csv[1].rfind("32x32,,1,,,,", 0) == 0);
+        CHECK(csv[1].rfind("32x32,,,1,,,,", 0) == 0);
         CHECK(csv[1].find("GPU rows missing") != std::string::npos);
         CHECK(md.find("GPU rows missing") != std::string::npos);
         CHECK(meta["gpu_rows"] == false);
@@ -345,6 +372,7 @@ TEST_CASE("speedup refuses bad arguments with one message and writes nothing", "
         {" speedup SCENE --sizes 0 --spp 1", "--sizes"},
         {" speedup SCENE --sizes 16 --spp 0", "--spp"},
         {" speedup SCENE --sizes 16 --spp 1 --preset fast", "--preset"},
+        {" speedup SCENE --sizes 16 --spp 1 --builds exact,quick", "quick"},
     };
     for (const auto& [c, names] : cases) {
         std::string cmd = c;
