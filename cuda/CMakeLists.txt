@@ -13,9 +13,10 @@ target_compile_options(marchlab_cuda PRIVATE
   -Xptxas=--warn-on-double-precision-use,--warn-on-spills,--warning-as-error>)
 
 # The fast build (render_cuda.h, Build::Fast): the same source under --use_fast_math (fused
-# multiply-adds, approximate division, sqrt and transcendentals, flush-to-zero), for sm_90
-# alone (the lent H100s and H200s; elsewhere its row says the device has no code for it), as
-# objects of marchlab_cuda, whose exact build dispatches to it.
+# multiply-adds, approximate division, sqrt and transcendentals, flush-to-zero), for sm_90 and
+# compute_90 PTX alone (the lent H100s and H200s, and later GPUs by JIT; on an older one it is
+# refused with one line and the speedup table says it was not timed), as objects of
+# marchlab_cuda, whose exact build dispatches to it.
 add_library(marchlab_cuda_fast OBJECT render_cuda.cu)
 target_include_directories(marchlab_cuda_fast PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(marchlab_cuda_fast PRIVATE marchlab_marcher)

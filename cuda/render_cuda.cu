@@ -8,6 +8,13 @@
 #include <cstdio>
 #include <vector>
 
+// Each compilation's inline device functions must stay its own: relocatable device code would
+// let nvlink merge the exact and fast builds' copies of marcher/'s functions.
+#ifdef __CUDACC_RDC__
+#error                                                                                             \
+    "render_cuda.cu is compiled twice with different floating-point flags; build it without relocatable device code"
+#endif
+
 // This file is compiled twice (cuda/CMakeLists.txt): as the exact build, which also holds the
 // public entry points and dispatches by Build, and with MARCHLAB_CUDA_FAST as the fast one. Each
 // compilation's kernel, constant memory and launch are its own (internal linkage); they meet in
@@ -137,16 +144,34 @@ __global__ void render_kernel(marcher::Frame frame, marcher::MarchParams mp, ima
 } // namespace
 
 #ifndef MARCHLAB_CUDA_FAST
+namespace {
+// The fast build has code for compute capability 9.0 and later only (sm_90, and compute_90
+// PTX for later GPUs to compile): refused, with one line, anywhere else.
+void check_fast_build_runs() {
+    const Device d = probe();
+    if (d.available && d.cc_major < 9)
+        throw CudaError("CUDA backend: the fast build has code for compute capability 9.0 and "
+                        "later only; this GPU is " +
+                        std::to_string(d.cc_major) + "." + std::to_string(d.cc_minor));
+}
+} // namespace
+
 KernelResources kernel_resources(Block block, Build build) {
-    return build == Build::Fast ? detail::kernel_resources_fast(block)
-                                : detail::kernel_resources_exact(block);
+    if (build == Build::Fast) {
+        check_fast_build_runs();
+        return detail::kernel_resources_fast(block);
+    }
+    return detail::kernel_resources_exact(block);
 }
 
 Timing render_cuda(const marcher::Program& prog, const marcher::MarchParams& mp,
                    const marcher::RenderSettings& settings, const image::View& host, Block block,
                    Build build) {
-    return build == Build::Fast ? detail::render_cuda_fast(prog, mp, settings, host, block)
-                                : detail::render_cuda_exact(prog, mp, settings, host, block);
+    if (build == Build::Fast) {
+        check_fast_build_runs();
+        return detail::render_cuda_fast(prog, mp, settings, host, block);
+    }
+    return detail::render_cuda_exact(prog, mp, settings, host, block);
 }
 
 Device probe() {

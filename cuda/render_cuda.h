@@ -47,8 +47,10 @@ struct Block {
 // marchlab is made with: no fused multiply-adds (--fmad=false), IEEE division and square root,
 // denormals kept, so its images equal the CPU's up to the math libraries' last bits. Fast: the
 // same source under nvcc's --use_fast_math (fused multiply-adds, approximate division, square
-// root and transcendentals, denormals flushed to zero), for sm_90 only; timed beside the exact
-// one in the speedup table, which states how far its images are from the CPU's.
+// root and transcendentals, denormals flushed to zero), with code for compute capability 9.0
+// and later only (sm_90, and compute_90 PTX that later GPUs compile; on others it throws
+// CudaError saying so); timed beside the exact one in the speedup table, which states how far
+// its images are from the CPU's.
 enum class Build { Exact, Fast };
 inline const char* build_name(Build b) {
     return b == Build::Fast ? "fast" : "exact";

@@ -9,8 +9,12 @@
 // those that could have skipped replace its value, at its last instruction, by the value the
 // skip pushes. The result is the same, bit for bit, as the thread's own skip (the CPU's
 // batched interpreters do the same for their lanes, eval_batch.h and simd_eval.h, and the
-// tests compare them with evaluate()). On the CPU a thread is its own group: the vote is its
-// own test, and nothing is deferred.
+// tests compare them with evaluate()). For a value or a gradient the replacement changes
+// nothing where the bound holds (the subtree cannot lower the union there), but the segment
+// evaluator's slope lines and the hierarchy's visit counts would show its absence. Threads
+// that vote together may stand at different Bounds (different programs' ranges, the
+// hierarchy's blocks): each skips only where its own test says so. On the CPU a thread is its
+// own group: the vote is its own test, and nothing is deferred.
 #pragma once
 
 #include "marcher/hd.h"

@@ -38,5 +38,5 @@ cd "$src"
 for f in table.md table.csv meta.json; do
     [[ -s "$build/speedup/$f" ]] || { echo "speedup wrote no $f"; exit 1; }
 done
-grep -q '^| 16x16 | - | 1 |' "$build/speedup/table.md" || { cat "$build/speedup/table.md"; exit 1; }
+grep -q '^| 16x16 | - | - | 1 |' "$build/speedup/table.md" || { cat "$build/speedup/table.md"; exit 1; }
 echo "minimal build: configured, built and wrote a speedup table"

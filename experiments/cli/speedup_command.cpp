@@ -167,9 +167,11 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
     std::vector<Block> blocks;
     for (const auto& b : a.blocks) blocks.push_back(parse_block(b));
     if (blocks.empty()) throw CommandError("--blocks: at least one block is needed");
-    std::vector<cuda_backend::Build> builds;
-    for (const auto& b : a.builds)
-        builds.push_back(b == "fast" ? cuda_backend::Build::Fast : cuda_backend::Build::Exact);
+    std::vector<cuda_backend::Build> builds; // in the order given, each once
+    for (const auto& b : a.builds) {
+        const auto build = b == "fast" ? cuda_backend::Build::Fast : cuda_backend::Build::Exact;
+        if (std::find(builds.begin(), builds.end(), build) == builds.end()) builds.push_back(build);
+    }
     if (builds.empty()) throw CommandError("--builds: at least one build is needed");
     if (a.sizes.empty()) throw CommandError("--sizes: at least one size is needed");
     if (fs::exists(a.out) && !fs::is_directory(a.out))
@@ -215,6 +217,14 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
         rep.gpu_missing = "GPU rows missing: " + gpu.description +
                           " (CPU rows only; run experiments/gpu/run.sh on a GPU machine)";
     std::vector<std::string> notes;
+    // The fast build has code for compute capability 9.0 and later only (cuda/render_cuda.h).
+    if (gpu.available && gpu.cc_major < 9 &&
+        std::find(builds.begin(), builds.end(), cuda_backend::Build::Fast) != builds.end()) {
+        builds.erase(std::find(builds.begin(), builds.end(), cuda_backend::Build::Fast));
+        notes.push_back("fast build not timed: it has code for compute capability 9.0 and later "
+                        "only, and this GPU is " +
+                        std::to_string(gpu.cc_major) + "." + std::to_string(gpu.cc_minor));
+    }
     if (gpu.available && ncu.empty())
         notes.push_back(a.no_ncu ? "branch efficiency and occupancy not measured (--no-ncu)"
                                  : "branch efficiency and occupancy not measured: ncu (Nsight "
@@ -304,13 +314,17 @@ void run_speedup(SpeedupArgs a, const std::vector<std::string>& march_args, cons
                                 row.ncu && row.ncu->ok ? ", ncu ok" : "");
                 res.gpu.push_back(row);
             }
-        // each build's image against the CPU's, once per size
+        // each build's image against the CPU's, once per size (not where the CPU is not run,
+        // as in the GPU-only run ncu profiles)
+        const std::vector<float> cpu_rgb = gpu.available && a.cpu_runs > 0
+                                               ? speedup::cpu_colour(*prog, mp, settings)
+                                               : std::vector<float>();
         for (const cuda_backend::Build build : builds) {
-            if (!gpu.available) break;
+            if (cpu_rgb.empty()) break;
             speedup::SizeResult::Agreement ag;
             ag.build = build;
             try {
-                ag.diff = speedup::gpu_against_cpu(*prog, mp, settings, build);
+                ag.diff = speedup::gpu_against_cpu(*prog, mp, settings, build, cpu_rgb);
             } catch (const speedup::GpuError& e) {
                 ag.error = e.what();
             }

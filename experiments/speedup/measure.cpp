@@ -79,10 +79,17 @@ ColourDifference colour_difference(const std::vector<float>& a, const std::vecto
     return d;
 }
 
+std::vector<float> cpu_colour(const marcher::Program& prog, const marcher::MarchParams& mp,
+                              const marcher::RenderSettings& settings) {
+    ColourPlane cpu(settings);
+    marcher::render_cpu(prog, mp, settings, cpu.view, {});
+    return cpu.rgb;
+}
+
 ColourDifference gpu_against_cpu(const marcher::Program& prog, const marcher::MarchParams& mp,
-                                 const marcher::RenderSettings& settings,
-                                 cuda_backend::Build build) {
-    ColourPlane gpu(settings), cpu(settings);
+                                 const marcher::RenderSettings& settings, cuda_backend::Build build,
+                                 const std::vector<float>& cpu_rgb) {
+    ColourPlane gpu(settings);
 #ifdef MARCHLAB_HAVE_CUDA
     try {
         cuda_backend::render_cuda(prog, mp, settings, gpu.view, {8, 8}, build);
@@ -90,11 +97,10 @@ ColourDifference gpu_against_cpu(const marcher::Program& prog, const marcher::Ma
         throw GpuError(e.what());
     }
 #else
-    (void)build;
+    (void)prog, (void)mp, (void)build;
     throw GpuError(std::string("CUDA backend: ") + cuda_backend::kNotBuilt);
 #endif
-    marcher::render_cpu(prog, mp, settings, cpu.view, {});
-    return colour_difference(gpu.rgb, cpu.rgb);
+    return colour_difference(gpu.rgb, cpu_rgb);
 }
 
 } // namespace speedup

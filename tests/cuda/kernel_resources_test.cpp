@@ -71,5 +71,24 @@ int main() {
     } else {
         std::printf("(32x32 fits this kernel: the register-limit refusal is not exercised)\n");
     }
+    // The fast build (--use_fast_math): its own kernel, with code for compute 9.0 on, refused
+    // with one line below it.
+    const cuda_backend::Device d = cuda_backend::probe();
+    if (d.cc_major >= 9) {
+        const cuda_backend::KernelResources f =
+            cuda_backend::kernel_resources({8, 8}, cuda_backend::Build::Fast);
+        std::printf("fast build: %d registers, %d bytes local memory a thread\n", f.registers,
+                    f.local_bytes);
+        expect(f.registers > 0 && f.registers <= 255 && f.blocks_per_sm >= 1,
+               "the fast build's kernel is resident in 8x8 blocks");
+    } else {
+        bool refused = false;
+        try {
+            cuda_backend::kernel_resources({8, 8}, cuda_backend::Build::Fast);
+        } catch (const cuda_backend::CudaError& e) {
+            refused = std::string(e.what()).find("compute capability 9.0") != std::string::npos;
+        }
+        expect(refused, "the fast build is refused below compute 9.0, naming why");
+    }
     return failures == 0 ? 0 : 1;
 }

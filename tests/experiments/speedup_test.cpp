@@ -322,9 +322,12 @@ TEST_CASE("speedup on a tiny configuration writes the table, plot and metadata",
     CHECK(cols[8].empty());
 
     if (render::cuda_available()) {
-        REQUIRE(csv.size() == 3); // the exact and the fast build
+        // the exact build, and the fast one where the GPU has code for it (compute 9.0 on)
+        const bool fast = speedup::probe_gpu().cc_major >= 9;
+        REQUIRE(csv.size() == (fast ? 3u : 2u));
         CHECK(csv[1].rfind("32x32,8x8,exact,1,", 0) == 0);
-        CHECK(csv[2].rfind("32x32,8x8,fast,1,", 0) == 0);
+        if (fast) CHECK(csv[2].rfind("32x32,8x8,fast,1,", 0) == 0);
+        CHECK(md.find("## GPU images against the CPU's") != std::string::npos);
     } else {
         // One CPU row, its GPU columns empty, and the reason stated in every output.
         REQUIRE(csv.size() == 2);

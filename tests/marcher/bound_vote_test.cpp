@@ -1,8 +1,12 @@
 // marcher/bound_vote.h: the GPU's per-warp Bound skips, run on the CPU. A group that never
 // agrees defers every skip a thread wants (it evaluates the subtree, then replaces its value by
-// the skip's), which is the path a warp takes where its threads disagree; the three interpreters
-// must then give their own-skip results bit for bit, on every shipped scene (their bounded
-// unions and CSG) and on a hierarchy over bounded operands, at points in view and around them.
+// the skip's), which is the path a warp takes where its threads disagree, and one that agrees
+// every other time mixes group skips with deferred ones; the three interpreters must then give
+// their own-skip results bit for bit, hierarchy visits included, on every shipped scene (their
+// bounded unions and CSG), on a hierarchy under a Bound and on one over bounded operands, at
+// points in view and around them. For the value and gradient a Bound skips only where its
+// subtree cannot lower the union, so a missing replacement shows in the segment evaluator's
+// lines and in the visits (mutants of either fail this test).
 #include "marcher/compile.h"
 #include "marcher/eval_gradient.h"
 #include "marcher/eval_segment.h"
@@ -31,6 +35,14 @@ struct CountingNeverAgree {
         deferred += skip;
         return false;
     }
+};
+
+// A warp that agrees now and then: every other skip wanted is taken by the whole group, the
+// rest deferred, so jumps past a subtree and deferred subtrees nest in one evaluation (a jump
+// that lands on a deferred subtree's last instruction must settle it too).
+struct SometimesAgree {
+    static inline unsigned calls = 0;
+    static bool all(bool skip) { return skip && (++calls & 1u); }
 };
 
 // Points along the scene's own camera rays, and uniform ones in a box around them.
@@ -70,6 +82,19 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
     namespace fs = std::filesystem;
     std::vector<fs::path> files = test::json_files_in(fs::path(test::kSourceDir) / "scenes");
     files.push_back(fs::path(test::kSourceDir) / "tests/data/perturbed.json");
+    // a hierarchy under a Bound: a sphere beside a far union of nine (its own BvhUnion, the
+    // top union's costly operand), so deferred subtrees hold hierarchy visits
+    std::string nine =
+        R"([{"type": "sphere", "radius": 0.5, "material": "white", "transform": {"translate": [0, 0, -3]}}, {"type": "union", "material": "white", "transform": {"translate": [0, 0, -9]}, "children": [)";
+    for (int i = 0; i < 9; ++i)
+        nine +=
+            std::string(i ? ", " : "") +
+            R"({"type": "perlin_sphere", "radius": 0.3, "amplitude": 0.05, "frequency": 5, "octaves": 1, "transform": {"translate": [)" +
+            std::to_string(i - 4) + R"(, 0, 0]}})";
+    nine += "]}]";
+    const fs::path nine_file = fs::temp_directory_path() / "marchlab_bound_vote_nine.json";
+    { std::ofstream(nine_file) << test::scene_json(nine, 48, 32); }
+    files.push_back(nine_file);
     // and a hierarchy over bounded operands: twelve displaced spheres and a CSG object in a row
     std::string row = "[";
     for (int i = 0; i < 12; ++i)
@@ -85,7 +110,7 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
     const fs::path row_file = fs::temp_directory_path() / "marchlab_bound_vote_row.json";
     { std::ofstream(row_file) << test::scene_json(row, 64, 32); }
     files.push_back(row_file);
-    int bounded = 0, hierarchies = 0;
+    int bounded = 0, hierarchies = 0, guarded_hierarchies = 0;
     for (const fs::path& file : files) {
         CAPTURE(file.filename().string());
         const scene::Scene s = scene::load_scene(file.string());
@@ -94,6 +119,9 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
         for (int i = 0; i < prog->count; ++i) {
             bounds += prog->code[i].op == marcher::Op::Bound;
             hierarchies += prog->code[i].op == marcher::Op::BvhUnion;
+            if (prog->code[i].op == marcher::Op::Bound)
+                for (int j = i + 1; j <= i + prog->code[i].skip; ++j)
+                    guarded_hierarchies += prog->code[j].op == marcher::Op::BvhUnion;
         }
         const long before = CountingNeverAgree::deferred;
         int bad = 0;
@@ -115,8 +143,21 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
             const marcher::SegmentSample sb =
                 marcher::evaluate_segment_range<true, CountingNeverAgree>(*prog, 0, prog->count,
                                                                           seg, tp);
+            int visits_mixed = 0, seg_visits = 0, seg_visits_mixed = 0;
+            const marcher::Sample c = marcher::evaluate_range<true, SometimesAgree>(
+                *prog, 0, prog->count, p, &visits_mixed);
+            const marcher::DualSample gc =
+                marcher::evaluate_range_with_gradient<true, SometimesAgree>(*prog, 0, prog->count,
+                                                                            p);
+            const marcher::SegmentSample sa2 =
+                marcher::evaluate_segment_range<true>(*prog, 0, prog->count, seg, tp, &seg_visits);
+            const marcher::SegmentSample sc = marcher::evaluate_segment_range<true, SometimesAgree>(
+                *prog, 0, prog->count, seg, tp, &seg_visits_mixed);
+            const bool mixed_ok = same(a, c) && same(ga, gc) && same(sa2, sc) &&
+                                  visits == visits_mixed && seg_visits == seg_visits_mixed;
             // a deferred subtree's hierarchy visits are not counted: the skip would make none
-            if (same(a, b) && same(ga, gb) && same(sa, sb) && visits == visits_voted) continue;
+            if (same(a, b) && same(ga, gb) && same(sa, sb) && visits == visits_voted && mixed_ok)
+                continue;
             if (++bad <= 3) {
                 CAPTURE(p.x, p.y, p.z, a.d, b.d, a.leaf, b.leaf, ga.d.v, gb.d.v, sa.lo, sb.lo,
                         visits, visits_voted);
@@ -131,8 +172,10 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
         }
     }
     CHECK(bounded >= 3);
-    CHECK(hierarchies >= 1);
+    CHECK(hierarchies >= 2);
+    CHECK(guarded_hierarchies >= 1);
     fs::remove(row_file);
+    fs::remove(nine_file);
 }
 
 TEST_CASE("a warp that agrees skips as the thread does: the vote is the thread's own test on "
