@@ -22,8 +22,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -80,8 +80,11 @@ bool same(const marcher::SegmentSample& a, const marcher::SegmentSample& b) {
 TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on every scene",
           "[bounds][cuda-indexing]") {
     namespace fs = std::filesystem;
+    std::vector<std::pair<std::string, scene::Scene>> scenes;
     std::vector<fs::path> files = test::json_files_in(fs::path(test::kSourceDir) / "scenes");
     files.push_back(fs::path(test::kSourceDir) / "tests/data/perturbed.json");
+    for (const fs::path& file : files)
+        scenes.emplace_back(file.filename().string(), scene::load_scene(file.string()));
     // a hierarchy under a Bound: a sphere beside a far union of nine (its own BvhUnion, the
     // top union's costly operand), so deferred subtrees hold hierarchy visits
     std::string nine =
@@ -92,9 +95,7 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
             R"({"type": "perlin_sphere", "radius": 0.3, "amplitude": 0.05, "frequency": 5, "octaves": 1, "transform": {"translate": [)" +
             std::to_string(i - 4) + R"(, 0, 0]}})";
     nine += "]}]";
-    const fs::path nine_file = fs::temp_directory_path() / "marchlab_bound_vote_nine.json";
-    { std::ofstream(nine_file) << test::scene_json(nine, 48, 32); }
-    files.push_back(nine_file);
+    scenes.emplace_back("nine", scene::parse_scene(test::scene_json(nine, 48, 32), "nine.json"));
     // and a hierarchy over bounded operands: twelve displaced spheres and a CSG object in a row
     std::string row = "[";
     for (int i = 0; i < 12; ++i)
@@ -107,13 +108,10 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
             R"(, 0.2, -4]}}, )";
     row +=
         R"({"type": "difference", "material": "white", "transform": {"translate": [0, -1, -3]}, "children": [{"type": "perlin_sphere", "radius": 0.6, "amplitude": 0.1, "frequency": 3, "octaves": 1}, {"type": "box", "half_extents": [0.3, 0.3, 0.9]}]}])";
-    const fs::path row_file = fs::temp_directory_path() / "marchlab_bound_vote_row.json";
-    { std::ofstream(row_file) << test::scene_json(row, 64, 32); }
-    files.push_back(row_file);
+    scenes.emplace_back("row", scene::parse_scene(test::scene_json(row, 64, 32), "row.json"));
     int bounded = 0, hierarchies = 0, guarded_hierarchies = 0;
-    for (const fs::path& file : files) {
-        CAPTURE(file.filename().string());
-        const scene::Scene s = scene::load_scene(file.string());
+    for (const auto& [name, s] : scenes) {
+        CAPTURE(name);
         const auto prog = marcher::compile(s, marcher::precise_preset().compile);
         int bounds = 0;
         for (int i = 0; i < prog->count; ++i) {
@@ -174,8 +172,6 @@ TEST_CASE("deferred Bound skips give every interpreter its own skips' bits, on e
     CHECK(bounded >= 3);
     CHECK(hierarchies >= 2);
     CHECK(guarded_hierarchies >= 1);
-    fs::remove(row_file);
-    fs::remove(nine_file);
 }
 
 TEST_CASE("a warp that agrees skips as the thread does: the vote is the thread's own test on "

@@ -31,11 +31,7 @@ int mismatches(const marcher::Program& prog, const std::vector<glm::vec3>& point
     int bad = 0;
     for (size_t first = 0; first < points.size(); first += size_t(n)) {
         const int count = int(std::min(points.size() - first, size_t(n)));
-        marcher::PointBatch pts;
-        for (int i = 0; i < count; ++i) {
-            const glm::vec3 p = points[first + size_t(i)];
-            pts.x[i] = p.x, pts.y[i] = p.y, pts.z[i] = p.z;
-        }
+        const marcher::PointBatch pts = test::point_batch(points, first, count);
         marcher::GradSample got[marcher::kBatch];
         marcher::evaluate_batch_with_gradient(prog, pts, count, got);
         for (int i = 0; i < count; ++i) {
